@@ -1,0 +1,4 @@
+// The project's fix styles: one line per style.  Adding a fix is its two
+// files in fixes/ plus one line here.
+#include "fix_slab2d.h"
+#include "fix_timestep_guard.h"

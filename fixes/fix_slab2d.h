@@ -1,0 +1,39 @@
+/* fix slab2d: makes a layer of spheres with centres on y = 0 behave as the
+   unit-thickness discs of a 2D (PFC2D-style) model.  See doc/fix_slab2d.md. */
+
+#ifdef FIX_CLASS
+
+FixStyle(slab2d,FixSlab2d)
+
+#else
+
+#ifndef LMP_FIX_SLAB2D_H
+#define LMP_FIX_SLAB2D_H
+
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+class FixSlab2d : public Fix {
+ public:
+  FixSlab2d(class LAMMPS *, int, char **);
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void pre_final_integrate() override;
+  double compute_scalar() override;
+
+ private:
+  void assign_disc_mass();
+  void lock_out_of_plane();
+
+  double disc_density_;   // [kg/m3] material density of the 2D discs
+  double thickness_;      // [m] disc thickness the 2D model assumes
+  double torque_scale_;   // sphere inertia / disc inertia, 1 when off
+  double ymax_;           // [m] largest |y| of a centre accepted at setup
+};
+
+}  // namespace LAMMPS_NS
+
+#endif
+#endif

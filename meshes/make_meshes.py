@@ -1,0 +1,120 @@
+#!/usr/bin/env python3
+"""Write the wall meshes of the quasi-2D scenes as ASCII STL, from parameters.
+
+Every wall of a slab scene is a line in the x-z plane extruded across the slab
+(y from -half_thickness to +half_thickness): two triangles per segment.
+
+  make_meshes.py box     --width W --height H --out DIR      container walls
+  make_meshes.py machine --diameter D --depth-ratio 3 ... --out DIR
+
+The machine is drawn at advance 0 (cutterhead at x = embed); fix
+tunnel_advance moves it.  Files: shield.stl (crown and invert plates, the
+lining, from the left boundary to the cutterhead, no tail void),
+cutterhead.stl (solid parts between the openings), bulkhead.stl (closes the
+chamber at its back).  See doc/machine_geometry.md.
+"""
+import argparse
+import math
+import pathlib
+import sys
+
+
+def strip(p0, p1, half):
+    """Two triangles spanning segment p0-p1 (x, z) across y in [-half, half]."""
+    (x0, z0), (x1, z1) = p0, p1
+    a, b = (x0, -half, z0), (x1, -half, z1)
+    c, d = (x1, half, z1), (x0, half, z0)
+    return [(a, b, c), (a, c, d)]
+
+
+def write_stl(path, name, segments, half):
+    lines = [f"solid {name}"]
+    for p0, p1 in segments:
+        for tri in strip(p0, p1, half):
+            u = [tri[1][k] - tri[0][k] for k in range(3)]
+            v = [tri[2][k] - tri[0][k] for k in range(3)]
+            n = (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
+            norm = math.sqrt(sum(c * c for c in n)) or 1.0
+            lines.append("  facet normal %.9e %.9e %.9e" % tuple(c / norm for c in n))
+            lines.append("    outer loop")
+            for vert in tri:
+                lines.append("      vertex %.9e %.9e %.9e" % vert)
+            lines.append("    endloop")
+            lines.append("  endfacet")
+    lines.append(f"endsolid {name}")
+    path.write_text("\n".join(lines) + "\n")
+
+
+def box_segments(width, height, wall_height):
+    top = height * wall_height
+    return {
+        "base": [((0.0, 0.0), (width, 0.0))],
+        "left": [((0.0, 0.0), (0.0, top))],
+        "right": [((width, 0.0), (width, top))],
+    }
+
+
+def cutterhead_solids(diameter, opening_ratio, openings):
+    """Solid z-intervals (relative to the axis) of a cutterhead of `openings`
+    equal slots whose heights total opening_ratio * diameter; the solid part is
+    shared equally by the openings+1 spokes, the outer two against the shield."""
+    solid = (1.0 - opening_ratio) * diameter / (openings + 1)
+    slot = opening_ratio * diameter / openings
+    z, out = -diameter / 2.0, []
+    for k in range(openings + 1):
+        out.append((z, z + solid))
+        z += solid + (slot if k < openings else 0.0)
+    return out
+
+
+def machine_segments(a):
+    r = a.diameter / 2.0
+    zc = a.ground_height - a.depth_ratio * a.diameter
+    xf = a.embed
+    xb = xf - a.chamber_length
+    if zc - r <= 0.0:
+        sys.exit(f"make_meshes.py machine: --depth-ratio {a.depth_ratio} puts the invert below the base")
+    if xb <= 0.0:
+        sys.exit(f"make_meshes.py machine: --chamber-length {a.chamber_length} >= --embed {a.embed}")
+    if not 0.0 < a.opening_ratio < 1.0:
+        sys.exit(f"make_meshes.py machine: --opening-ratio must be in (0, 1), got {a.opening_ratio}")
+    shield = [((0.0, zc + r), (xf, zc + r)), ((0.0, zc - r), (xf, zc - r))]
+    cutter = [((xf, zc + lo), (xf, zc + hi))
+              for lo, hi in cutterhead_solids(a.diameter, a.opening_ratio, a.openings)]
+    bulkhead = [((xb, zc - r), (xb, zc + r))]
+    return {"shield": shield, "cutterhead": cutter, "bulkhead": bulkhead}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="what", required=True)
+    for name in ("box", "machine"):
+        p = sub.add_parser(name)
+        p.add_argument("--out", required=True, type=pathlib.Path)
+        p.add_argument("--half-thickness", type=float, default=0.004,
+                       help="[m] half width of the wall strips across the slab (centres are on y = 0)")
+    b = sub.choices["box"]
+    b.add_argument("--width", type=float, required=True, help="[m]")
+    b.add_argument("--height", type=float, required=True, help="[m] ground height")
+    b.add_argument("--wall-height", type=float, default=1.0, help="side walls, in ground heights")
+    m = sub.choices["machine"]
+    m.add_argument("--diameter", type=float, default=0.3, help="[m] tunnel diameter")
+    m.add_argument("--ground-height", type=float, default=2.0, help="[m]")
+    m.add_argument("--depth-ratio", type=float, default=3.0, help="axis depth / diameter")
+    m.add_argument("--embed", type=float, default=0.3, help="[m] initial cutterhead position")
+    m.add_argument("--chamber-length", type=float, default=0.1, help="[m]")
+    m.add_argument("--opening-ratio", type=float, default=0.53)
+    m.add_argument("--openings", type=int, default=3, help="number of slots in the cutterhead")
+    a = ap.parse_args(argv)
+    a.out.mkdir(parents=True, exist_ok=True)
+    if a.what == "box":
+        meshes = box_segments(a.width, a.height, a.wall_height)
+    else:
+        meshes = machine_segments(a)
+    for name, segs in meshes.items():
+        write_stl(a.out / f"{name}.stl", name, segs, a.half_thickness)
+    print(" ".join(str(a.out / f"{n}.stl") for n in meshes))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,100 @@
+"""Readers and geometry shared by the epb-dem post-processing tools.
+
+Particles are discs of the quasi-2D slab (centres on y = 0): areas are disc
+areas pi r^2, the 2D model's measure.  Readers take LIGGGHTS text dumps
+(`dump custom ... id type x y z radius ...`) and the CSV files the decks write.
+"""
+import csv
+import math
+import pathlib
+
+import numpy as np
+
+
+def read_dump(path):
+    """Last snapshot of a LIGGGHTS text dump, as {column: numpy array}, plus
+    'timestep'.  Raises ValueError naming the file when it holds no atoms."""
+    path = pathlib.Path(path)
+    lines = path.read_text().splitlines()
+    starts = [i for i, l in enumerate(lines) if l.startswith("ITEM: TIMESTEP")]
+    if not starts:
+        raise ValueError(f"{path}: not a LIGGGHTS dump (no 'ITEM: TIMESTEP')")
+    snaps = [read_snapshot(lines, s) for s in starts]
+    return snaps[-1]
+
+
+def read_dump_series(path):
+    """Every snapshot of a LIGGGHTS text dump, in order."""
+    lines = pathlib.Path(path).read_text().splitlines()
+    return [read_snapshot(lines, i) for i, l in enumerate(lines) if l.startswith("ITEM: TIMESTEP")]
+
+
+def read_snapshot(lines, start):
+    step = int(lines[start + 1])
+    n = int(lines[start + 3])
+    head = next(i for i in range(start, len(lines)) if lines[i].startswith("ITEM: ATOMS"))
+    cols = lines[head].split()[2:]
+    data = np.array([l.split() for l in lines[head + 1:head + 1 + n]], dtype=float).reshape(n, len(cols))
+    out = {c: data[:, k] for k, c in enumerate(cols)}
+    out["timestep"] = step
+    if "id" in out:
+        order = np.argsort(out["id"])
+        out = {k: (v[order] if isinstance(v, np.ndarray) else v) for k, v in out.items()}
+    return out
+
+
+def area_below(zc, r, t):
+    """Area of the discs (centres zc, radii r) lying below the line z = t."""
+    h = np.clip(t - (zc - r), 0.0, 2.0 * r)
+    return r * r * np.arccos((r - h) / r) - (r - h) * np.sqrt(np.maximum(2.0 * r * h - h * h, 0.0))
+
+
+def surface_height(x, z, r, bin_width):
+    """Mean over x-bins of the highest particle top: the ground surface."""
+    bins = np.floor((x - x.min()) / bin_width).astype(int)
+    tops = [np.max(z[bins == b] + r[bins == b]) for b in np.unique(bins)]
+    return float(np.mean(tops))
+
+
+def planar_void_ratio_bands(p, nbands=10, x_margin=None):
+    """Planar void ratio e = (A - A_solid) / A_solid in nbands horizontal bands
+    from the base to one largest diameter below the surface, over x away from
+    the side walls.  Returns (band bottoms, band tops, e per band, e overall)."""
+    x, z, r = p["x"], p["z"], p["radius"]
+    dmax = 2.0 * r.max()
+    x_margin = 2.0 * dmax if x_margin is None else x_margin
+    xa, xb = x.min() - r.min() + x_margin, x.max() + r.min() - x_margin
+    top = surface_height(x, z, r, 2.0 * dmax) - dmax
+    sel = (x > xa) & (x < xb)
+    edges = np.linspace(0.0, top, nbands + 1)
+    solid = np.array([np.sum(area_below(z[sel], r[sel], b) - area_below(z[sel], r[sel], a))
+                      for a, b in zip(edges[:-1], edges[1:])])
+    area = (xb - xa) * np.diff(edges)
+    e = (area - solid) / solid
+    e_all = (area.sum() - solid.sum()) / solid.sum()
+    return edges[:-1], edges[1:], e, float(e_all)
+
+
+def write_csv(path, header, rows):
+    path = pathlib.Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        w.writerows(rows)
+
+
+def read_csv(path):
+    """A CSV written by a deck or a post tool, as {column: numpy array}."""
+    with pathlib.Path(path).open() as f:
+        rows = list(csv.reader(l for l in f if not l.startswith("#")))
+    head, body = rows[0], rows[1:]
+    return {h: np.array([float(r[k]) for r in body]) for k, h in enumerate(head)}
+
+
+def grading(r):
+    """Mass-based grading of discs (mass ~ d^2): d50, d10, d60 and Cu."""
+    d = np.sort(2.0 * r)
+    m = np.cumsum(d * d) / np.sum(d * d)
+    dq = lambda q: float(np.interp(q, m, d))
+    return {"d50": dq(0.5), "d10": dq(0.1), "d60": dq(0.6), "Cu": dq(0.6) / dq(0.1)}

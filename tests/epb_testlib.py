@@ -1,0 +1,101 @@
+"""Shared helpers of the epb-dem test suite: run the real liggghts-epb on a
+deck (serially or under mpirun), read its thermo output, and state checks
+that say what was expected and what came."""
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+import tempfile
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+DECKS = ROOT / "decks"
+MESHES = ROOT / "meshes"
+POST = ROOT / "post"
+EXE = os.environ.get("EPB_EXE", str(ROOT / "build" / "liggghts-epb"))
+
+
+class CheckFailed(AssertionError):
+    pass
+
+
+def check(ok, what, expected, got):
+    """Fail with one line naming the quantity, what was expected, what came."""
+    if not ok:
+        raise CheckFailed(f"{what}: expected {expected}, got {got}")
+    print(f"ok: {what}: {got} (expected {expected})", flush=True)
+
+
+def close(what, got, want, rel):
+    check(abs(got - want) <= rel * abs(want), what, f"{want:.6g} within {rel:.1%}", f"{got:.6g}")
+
+
+def workdir(name):
+    d = pathlib.Path(tempfile.mkdtemp(prefix=f"epb_{name}_"))
+    return d
+
+
+def mpi_prefix(np):
+    if np <= 1:
+        return []
+    return ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(np)]
+
+
+def run(deck, variables, np=1, cwd=None, timeout=900, expect_ok=True):
+    """Run liggghts-epb on deck with -var NAME VALUE pairs; returns (rc, text)."""
+    cwd = pathlib.Path(cwd or workdir(pathlib.Path(deck).stem))
+    cmd = mpi_prefix(np) + ["stdbuf", "-o0", "-e0", EXE, "-echo", "none", "-in", str(deck),
+                            "-log", str(cwd / "log.lammps"), "-var", "decks", str(DECKS)]
+    for k, v in variables.items():
+        cmd += ["-var", k, str(v)]
+    p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, errors="replace", timeout=timeout)
+    text = p.stdout + p.stderr
+    if expect_ok and p.returncode != 0:
+        tail = "\n".join(text.splitlines()[-15:])
+        raise CheckFailed(f"liggghts-epb on {deck} exited {p.returncode}; last lines:\n{tail}")
+    return p.returncode, text
+
+
+def thermo_blocks(text):
+    """Every thermo table of a log, as a list of {column: [values]}."""
+    blocks, cols, rows = [], None, []
+    for line in text.splitlines():
+        parts = line.split()
+        if parts and parts[0] == "Step":
+            cols, rows = parts, []
+            continue
+        if cols is not None:
+            if line.startswith("Loop time") or not parts:
+                if rows:
+                    blocks.append({c: [r[i] for r in rows] for i, c in enumerate(cols)})
+                cols = None
+                continue
+            try:
+                vals = [float(x) for x in parts]
+            except ValueError:
+                continue
+            if len(vals) == len(cols):
+                rows.append(vals)
+    return blocks
+
+
+def make_box(outdir, width, height, **kw):
+    args = [sys.executable, str(MESHES / "make_meshes.py"), "box", "--width", str(width),
+            "--height", str(height), "--out", str(outdir)]
+    for k, v in kw.items():
+        args += ["--" + k.replace("_", "-"), str(v)]
+    subprocess.run(args, check=True, capture_output=True)
+
+
+def make_packing(out, **kw):
+    args = [sys.executable, str(DECKS / "common" / "make_packing.py"), "--out", str(out)]
+    for k, v in kw.items():
+        args += ["--" + k.replace("_", "-")] + str(v).split()
+    subprocess.run(args, check=True, capture_output=True)
+
+
+def main_np():
+    """The rank count a test was registered with (--np N)."""
+    if "--np" in sys.argv:
+        return int(sys.argv[sys.argv.index("--np") + 1])
+    return 1

@@ -1,0 +1,53 @@
+#!/usr/bin/env python3
+"""The quasi-2D slab reproduces the 2D disc model (doc/slab_mapping.md):
+1. a head-on elastic collision of two d50 discs lasts pi*sqrt(m_eff/kn) for
+   disc masses (rho pi r^2 t), within 2 %;
+2. a column of discs settled in a frictionless container loads the base with
+   the weight of its discs, within 1 %;
+3. out-of-plane motion stays exactly zero."""
+import math
+
+from epb_testlib import DECKS, ROOT, check, close, main_np, make_box, make_packing, run, thermo_blocks, workdir
+
+NP = main_np()
+RHO, KN, T = 2600.0, 1.5e8, 1.0
+
+
+def collision():
+    d, speed = 0.0076, 0.5
+    _, text = run(ROOT / "tests/decks/collision.in",
+                  {"diameter": d, "speed": speed, "steps": 2500, "dt_frac": 0.005}, np=NP)
+    b = thermo_blocks(text)[-1]
+    dt = b["dt_now"][0]
+    steps_in_contact = sum(1 for o in b["overlap"] if o > 0.0)
+    m_disc = RHO * math.pi * (d / 2) ** 2 * T
+    close("total mass of the two particles [kg] (2 discs)", b["slab"][0], 2 * m_disc, 1e-9)
+    t_expected = math.pi * math.sqrt((m_disc / 2) / KN)
+    close("contact duration [s]", steps_in_contact * dt, t_expected, 0.02)
+    # elastic and frictionless: the rebound speed equals the approach speed
+    close("rebound speed [m/s]", -b["v1"][-1], speed, 0.01)
+
+
+def column():
+    wd = workdir("column")
+    make_box(wd, 0.1, 0.5)
+    make_packing(wd / "col.data", x0=0, x1=0.1, z0=0, z1=0.5, count=80, seed=3,
+                 box="0 0.1 -0.0092 0.0092 0 0.5")
+    _, text = run(ROOT / "tests/decks/column.in",
+                  {"data": wd / "col.data", "meshdir": wd, "steps": 120000, "g": 98.1,
+                   "damping": 0.5}, np=NP, cwd=wd)
+    b = thermo_blocks(text)[-1]
+    weight = b["weight"][-1]
+    base = abs(b["base[3]"][-1])
+    check(b["Atoms"][-1] == 80, "particles in the column", 80, b["Atoms"][-1])
+    check(b["ke"][-1] < 1e-6 * weight * 0.5, "kinetic energy settled [J]", "< 1e-6 of weight x 0.5 m",
+          b["ke"][-1])
+    for col in ("ylo", "yhi", "oophi[1]", "oophi[2]", "oophi[3]", "ooplo[1]", "ooplo[2]", "ooplo[3]"):
+        worst = max(abs(v) for v in b[col])
+        check(worst == 0.0, f"out-of-plane {col} (y, |vy|, |omega_x|, |omega_z|)", "exactly 0", worst)
+    close("base force per unit thickness [N/m] against disc weight", base / T, weight / T, 0.01)
+
+
+if __name__ == "__main__":
+    collision()
+    column()
