@@ -2,3 +2,6 @@
 // files in fixes/ plus one line here.
 #include "fix_slab2d.h"
 #include "fix_timestep_guard.h"
+#include "fix_tunnel_advance.h"
+#include "fix_chamber_delete.h"
+#include "fix_region_friction.h"

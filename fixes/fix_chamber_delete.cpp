@@ -1,0 +1,226 @@
+// fix chamber_delete: the screw conveyor of the EPB machine.
+//
+// Rate mode (the paper's): soil enters the chamber at advance rate times
+// diameter (0.03 m2/s at paper scale); the same area is removed.  The target
+// is tied to the distance the machine has travelled, so a stalled machine
+// removes nothing and "within 5 % over any 0.1 m of advance" holds by
+// construction up to one particle's area.
+// Pressure mode: the removal rate is the nominal rate scaled by
+// 1 + gain * (p - p_target) / p_target (clamped to [0, 10]), where p is the
+// normal force on the bulkhead mesh per unit area: more is removed when the
+// chamber is over-pressured, less when under, as an EPB operator does.
+//
+// Which particles go: those nearest the bulkhead first (the conveyor intake
+// is at the back of the chamber), ties broken by atom ID.  The choice is made
+// from the gathered candidates of all ranks, so 1 and N ranks remove the same
+// particles.  Removal happens in pre_exchange on steps this fix forces to be
+// reneighbouring steps, so no neighbour list or ghost refers to a removed
+// particle.
+
+#include "fix_chamber_delete.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "atom.h"
+#include "comm.h"
+#include "epb_args.h"
+#include "epb_delete.h"
+#include "error.h"
+#include "fix_tunnel_advance.h"
+#include "modify.h"
+#include "update.h"
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+namespace {
+struct Candidate {
+  double x;
+  double area;
+  int tag;
+};
+const double MAX_RATE_FACTOR = 10.0;
+}  // namespace
+
+FixChamberDelete::FixChamberDelete(LAMMPS *lmp, int narg, char **arg)
+    : Fix(lmp, narg, arg), tunnel_id_(nullptr), tunnel_(nullptr), pressure_id_(nullptr),
+      pressure_fix_(nullptr), every_(100), pressure_mode_(false), area_per_metre_(-1.0),
+      p_target_(-1.0), gain_(1.0), thickness_(1.0), target_area_(0.0), removed_area_(0.0),
+      removed_(0), last_travelled_(0.0), pressure_(NAN), in_chamber_(0) {
+  using namespace epb_args;
+  double rate = -1.0;
+  for (int iarg = 3; iarg < narg; iarg += 2) {
+    const char *key = arg[iarg];
+    const char *val = value_of(error, this, narg, arg, iarg + 1, key);
+    if (strcmp(key, "tunnel") == 0) {
+      tunnel_id_ = strdup(val);
+    } else if (strcmp(key, "mode") == 0) {
+      static const char *const modes[] = {"rate", "pressure", nullptr};
+      pressure_mode_ = choice(error, this, key, val, modes) == 1;
+    } else if (strcmp(key, "rate") == 0) {
+      rate = number(error, this, key, val, NONNEGATIVE);
+    } else if (strcmp(key, "every") == 0) {
+      every_ = integer(error, this, key, val, 1);
+    } else if (strcmp(key, "pressure") == 0) {
+      p_target_ = number(error, this, key, val, POSITIVE);
+    } else if (strcmp(key, "gain") == 0) {
+      gain_ = number(error, this, key, val, NONNEGATIVE);
+    } else if (strcmp(key, "bulkhead") == 0) {
+      pressure_id_ = strdup(val);
+    } else if (strcmp(key, "thickness") == 0) {
+      thickness_ = number(error, this, key, val, POSITIVE);
+    } else {
+      unknown_keyword(error, this, key);
+    }
+  }
+  if (!tunnel_id_) fail(error, this, "missing required keyword 'tunnel'");
+  tunnel_ = static_cast<FixTunnelAdvance *>(other_fix(error, modify, this, "tunnel", tunnel_id_, "tunnel_advance"));
+  if (pressure_mode_ && p_target_ < 0.0) fail(error, this, "mode pressure needs keyword 'pressure'");
+  if (pressure_mode_ && !pressure_id_) fail(error, this, "mode pressure needs keyword 'bulkhead'");
+  if (pressure_id_)
+    pressure_fix_ = other_fix(error, modify, this, "bulkhead", pressure_id_, "mesh/surface/stress");
+  // rate [m2/s] at the machine's speed is area_per_metre * speed
+  if (rate >= 0.0) {
+    if (tunnel_->speed() <= 0.0 && rate > 0.0)
+      fail(error, this, "'rate' needs a machine with speed > 0: removal is tied to the advance");
+    area_per_metre_ = tunnel_->speed() > 0.0 ? rate / tunnel_->speed() : 0.0;
+  } else {
+    area_per_metre_ = tunnel_->diameter();  // what the face sweeps
+  }
+
+  restart_global = 1;
+  force_reneighbor = 1;
+  next_reneighbor = -1;
+  scalar_flag = 1;  // particles removed
+  vector_flag = 1;
+  size_vector = 6;  // removed, area removed, target area, pressure, in chamber, deficit
+  global_freq = 1;
+  extscalar = 0;
+  extvector = 0;
+}
+
+int FixChamberDelete::setmask() { return PRE_EXCHANGE; }
+
+void FixChamberDelete::init() {
+  const int it = modify->find_fix(tunnel_id_);
+  if (it < 0 || modify->fix[it] != tunnel_)
+    epb_args::fail(error, this, std::string("fix tunnel_advance '") + tunnel_id_ + "' was deleted or replaced");
+  if (pressure_id_ && modify->find_fix(pressure_id_) < 0)
+    epb_args::fail(error, this, std::string("bulkhead mesh fix '") + pressure_id_ + "' was deleted");
+  if (pressure_id_) pressure_fix_ = modify->fix[modify->find_fix(pressure_id_)];
+  if (!atom->radius_flag) epb_args::fail(error, this, "needs atom_style sphere");
+}
+
+void FixChamberDelete::setup(int /*vflag*/) {
+  last_travelled_ = tunnel_->travelled();
+  next_reneighbor = (update->ntimestep / every_ + 1) * every_;
+}
+
+double FixChamberDelete::chamber_pressure() {
+  if (!pressure_fix_) return NAN;
+  // mesh/surface/stress: vector 1-3 is the total force on the mesh [N]
+  const double fx = pressure_fix_->compute_vector(0);
+  return std::fabs(fx) / (tunnel_->diameter() * thickness_);
+}
+
+void FixChamberDelete::pre_exchange() {
+  if (next_reneighbor != update->ntimestep) return;
+  next_reneighbor = update->ntimestep + every_;
+
+  const double advance = tunnel_->travelled() - last_travelled_;
+  last_travelled_ = tunnel_->travelled();
+  double factor = 1.0;
+  pressure_ = chamber_pressure();
+  if (pressure_mode_ && std::isfinite(pressure_))
+    factor = std::min(std::max(1.0 + gain_ * (pressure_ - p_target_) / p_target_, 0.0), MAX_RATE_FACTOR);
+  target_area_ += factor * area_per_metre_ * advance;
+  remove(target_area_ - removed_area_);
+}
+
+void FixChamberDelete::remove(double area_wanted) {
+  double **x = atom->x;
+  double *r = atom->radius;
+  std::vector<Candidate> mine;
+  for (int i = 0; i < atom->nlocal; i++)
+    if ((atom->mask[i] & groupbit) && tunnel_->in_chamber(x[i][0], x[i][2]))
+      mine.push_back({x[i][0], M_PI * r[i] * r[i], atom->tag[i]});
+
+  // gather every rank's candidates (the chamber holds few particles)
+  const int nprocs = comm->nprocs;
+  int nmine = static_cast<int>(mine.size()) * 3;
+  std::vector<int> counts(nprocs), displs(nprocs);
+  MPI_Allgather(&nmine, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  int total = 0;
+  for (int p = 0; p < nprocs; p++) {
+    displs[p] = total;
+    total += counts[p];
+  }
+  std::vector<double> send(nmine), recv(total);
+  for (size_t k = 0; k < mine.size(); k++) {
+    send[3 * k] = mine[k].x;
+    send[3 * k + 1] = mine[k].area;
+    send[3 * k + 2] = mine[k].tag;
+  }
+  MPI_Allgatherv(send.data(), nmine, MPI_DOUBLE, recv.data(), counts.data(), displs.data(), MPI_DOUBLE, world);
+  std::vector<Candidate> all(total / 3);
+  for (size_t k = 0; k < all.size(); k++)
+    all[k] = {recv[3 * k], recv[3 * k + 1], static_cast<int>(recv[3 * k + 2])};
+  in_chamber_ = static_cast<int>(all.size());
+  if (area_wanted <= 0.0 || all.empty()) return;
+
+  std::sort(all.begin(), all.end(), [](const Candidate &a, const Candidate &b) {
+    return a.x < b.x || (a.x == b.x && a.tag < b.tag);
+  });
+  // take particles while the next one brings the removed area nearer the
+  // target than leaving it: the running error stays within half a particle
+  std::vector<int> chosen;
+  double taken = 0.0;
+  for (const Candidate &c : all) {
+    if (taken + 0.5 * c.area > area_wanted) break;
+    taken += c.area;
+    chosen.push_back(c.tag);
+  }
+  std::sort(chosen.begin(), chosen.end());
+  std::vector<int> local;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (std::binary_search(chosen.begin(), chosen.end(), atom->tag[i])) local.push_back(i);
+  removed_ += epb_delete::delete_local(lmp, local);
+  removed_area_ += taken;
+  in_chamber_ -= static_cast<int>(chosen.size());
+}
+
+void FixChamberDelete::write_restart(FILE *fp) {
+  const double list[4] = {target_area_, removed_area_, static_cast<double>(removed_), last_travelled_};
+  if (comm->me == 0) {
+    int size = sizeof(list);
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(list, sizeof(double), 4, fp);
+  }
+}
+
+void FixChamberDelete::restart(char *buf) {
+  const double *list = reinterpret_cast<double *>(buf);
+  target_area_ = list[0];
+  removed_area_ = list[1];
+  removed_ = static_cast<bigint>(list[2]);
+  last_travelled_ = list[3];
+}
+
+double FixChamberDelete::compute_scalar() { return static_cast<double>(removed_); }
+
+double FixChamberDelete::compute_vector(int n) {
+  switch (n) {
+    case 0: return static_cast<double>(removed_);
+    case 1: return removed_area_;
+    case 2: return target_area_;
+    case 3: {
+      const double p = chamber_pressure();
+      return std::isfinite(p) ? p : -1.0;  // -1: no bulkhead mesh given
+    }
+    case 4: return in_chamber_;
+    default: return target_area_ - removed_area_;
+  }
+}

@@ -1,0 +1,56 @@
+/* fix chamber_delete: excavation, removing particles from the soil chamber
+   of a fix tunnel_advance machine at the rate soil enters it (rate mode) or
+   as a servo on the chamber pressure (pressure mode).
+   See doc/fix_chamber_delete.md. */
+
+#ifdef FIX_CLASS
+
+FixStyle(chamber_delete,FixChamberDelete)
+
+#else
+
+#ifndef LMP_FIX_CHAMBER_DELETE_H
+#define LMP_FIX_CHAMBER_DELETE_H
+
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+class FixChamberDelete : public Fix {
+ public:
+  FixChamberDelete(class LAMMPS *, int, char **);
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void pre_exchange() override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+  double compute_scalar() override;
+  double compute_vector(int) override;
+
+ private:
+  double chamber_pressure();
+  void remove(double area_wanted);
+
+  char *tunnel_id_;
+  class FixTunnelAdvance *tunnel_;
+  char *pressure_id_;     // mesh/surface/stress fix of the bulkhead (pressure mode)
+  class Fix *pressure_fix_;
+  int every_;             // steps between removals
+  bool pressure_mode_;
+  double area_per_metre_; // [m2/m] area to remove per metre of advance (rate mode)
+  double p_target_;       // [Pa] chamber pressure to hold (pressure mode)
+  double gain_;           // removal rate change per relative pressure error
+  double thickness_;      // [m] slab thickness the pressure is per
+  double target_area_;    // [m2] area that should be gone by now
+  double removed_area_;   // [m2]
+  bigint removed_;        // particles
+  double last_travelled_; // [m]
+  double pressure_;       // [Pa] last measured
+  int in_chamber_;        // particles in the chamber at the last removal
+};
+
+}  // namespace LAMMPS_NS
+
+#endif
+#endif
