@@ -49,7 +49,7 @@ FixChamberDelete::FixChamberDelete(LAMMPS *lmp, int narg, char **arg)
     : Fix(lmp, narg, arg), tunnel_id_(nullptr), tunnel_(nullptr), pressure_id_(nullptr),
       pressure_fix_(nullptr), every_(100), pressure_mode_(false), area_per_metre_(-1.0),
       p_target_(-1.0), gain_(1.0), thickness_(1.0), target_area_(0.0), removed_area_(0.0),
-      removed_(0), last_travelled_(0.0), pressure_(NAN), in_chamber_(0) {
+      removed_(0), last_travelled_(NAN), pressure_(NAN), in_chamber_(0) {
   using namespace epb_args;
   double rate = -1.0;
   for (int iarg = 3; iarg < narg; iarg += 2) {
@@ -115,7 +115,9 @@ void FixChamberDelete::init() {
 }
 
 void FixChamberDelete::setup(int /*vflag*/) {
-  last_travelled_ = tunnel_->travelled();
+  // the advance made before this fix existed was not imported by it; kept
+  // across runs and restarts so that no advance between runs is dropped
+  if (std::isnan(last_travelled_)) last_travelled_ = tunnel_->travelled();
   next_reneighbor = (update->ntimestep / every_ + 1) * every_;
 }
 
@@ -215,12 +217,12 @@ double FixChamberDelete::compute_vector(int n) {
   switch (n) {
     case 0: return static_cast<double>(removed_);
     case 1: return removed_area_;
-    case 2: return target_area_;
+    case 2: return target_area_ + area_per_metre_ * (tunnel_->travelled() - last_travelled_);
     case 3: {
       const double p = chamber_pressure();
       return std::isfinite(p) ? p : -1.0;  // -1: no bulkhead mesh given
     }
     case 4: return in_chamber_;
-    default: return target_area_ - removed_area_;
+    default: return compute_vector(2) - removed_area_;
   }
 }

@@ -18,6 +18,7 @@
 #include "atom.h"
 #include "comm.h"
 #include "custom_value_tracker.h"
+#include "domain.h"
 #include "epb_args.h"
 #include "epb_delete.h"
 #include "error.h"
@@ -120,8 +121,29 @@ void FixTunnelAdvance::init() {
   for (size_t k = 0; k < mesh_ids_.size(); k++)
     if (modify->find_fix(mesh_ids_[k]) < 0 || modify->fix[modify->find_fix(mesh_ids_[k])] != meshes_[k])
       epb_args::fail(error, this, std::string("mesh fix '") + mesh_ids_[k] + "' was deleted or replaced");
+  check_meshes_stay_in_box();
   if (modify->n_fixes_style("move/mesh") > 0 && comm->me == 0)
     error->warning(FLERR, "fix tunnel_advance: a fix move/mesh is defined: it must not move the machine meshes");
+}
+
+void FixTunnelAdvance::check_meshes_stay_in_box() {
+  // LIGGGHTS drops mesh elements outside a fixed box without an error; a
+  // machine that would leave the box through its travel is refused here.
+  const double ahead = target_ - face_;
+  for (size_t k = 0; k < meshes_.size(); k++) {
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    meshes_[k]->box_extent(lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]);
+    const double *blo = domain->boxlo, *bhi = domain->boxhi;
+    const double tol = 1e-9 * (bhi[0] - blo[0]);
+    char msg[320];
+    if (lo[0] < blo[0] - tol || hi[0] + ahead > bhi[0] + tol || lo[2] < blo[2] - tol || hi[2] > bhi[2] + tol) {
+      snprintf(msg, sizeof msg,
+               "mesh '%s' spans x %g..%g m (%g m at the target), z %g..%g m: outside the box x %g..%g, z %g..%g "
+               "(the lining trails the machine: make the ground with room left of x = 0, decks/ground -var x_left)",
+               mesh_ids_[k], lo[0], hi[0], hi[0] + ahead, lo[2], hi[2], blo[0], bhi[0], blo[2], bhi[2]);
+      epb_args::fail(error, this, msg);
+    }
+  }
 }
 
 bool FixTunnelAdvance::in_chamber(double x, double z) const {

@@ -48,6 +48,7 @@ class FixTunnelAdvance : public Fix {
   void move_meshes(double dx, double vx);
   void clear_machine_footprint();
   void report_progress();
+  void check_meshes_stay_in_box();
 
   std::vector<class FixMesh *> meshes_;
   std::vector<char *> mesh_ids_;

@@ -9,7 +9,9 @@ Every wall of a slab scene is a line in the x-z plane extruded across the slab
 
 The machine is drawn at advance 0 (cutterhead at x = embed); fix
 tunnel_advance moves it.  Files: shield.stl (crown and invert plates, the
-lining, from the left boundary to the cutterhead, no tail void),
+lining, no tail void: they start at x = -travel, so that at every
+advance up to --travel they line the tunnel from the left boundary to the
+cutterhead; the box must reach that far to the left),
 cutterhead.stl (solid parts between the openings), bulkhead.stl (closes the
 chamber at its back).  See doc/machine_geometry.md.
 """
@@ -78,7 +80,10 @@ def machine_segments(a):
         sys.exit(f"make_meshes.py machine: --chamber-length {a.chamber_length} >= --embed {a.embed}")
     if not 0.0 < a.opening_ratio < 1.0:
         sys.exit(f"make_meshes.py machine: --opening-ratio must be in (0, 1), got {a.opening_ratio}")
-    shield = [((0.0, zc + r), (xf, zc + r)), ((0.0, zc - r), (xf, zc - r))]
+    # The plates reach back to x = -travel so that, advanced by
+    # `travel`, they still line the tunnel from the left boundary (x = 0).
+    x_tail = -abs(a.travel)
+    shield = [((x_tail, zc + r), (xf, zc + r)), ((x_tail, zc - r), (xf, zc - r))]
     cutter = [((xf, zc + lo), (xf, zc + hi))
               for lo, hi in cutterhead_solids(a.diameter, a.opening_ratio, a.openings)]
     bulkhead = [((xb, zc - r), (xb, zc + r))]
@@ -103,6 +108,7 @@ def main(argv=None):
     m.add_argument("--depth-ratio", type=float, default=3.0, help="axis depth / diameter")
     m.add_argument("--embed", type=float, default=0.3, help="[m] initial cutterhead position")
     m.add_argument("--chamber-length", type=float, default=0.1, help="[m]")
+    m.add_argument("--travel", type=float, default=3.1, help="[m] how far the machine will advance")
     m.add_argument("--opening-ratio", type=float, default=0.53)
     m.add_argument("--openings", type=int, default=3, help="number of slots in the cutterhead")
     a = ap.parse_args(argv)

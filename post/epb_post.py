@@ -88,7 +88,8 @@ def read_csv(path):
     """A CSV written by a deck or a post tool, as {column: numpy array}."""
     with pathlib.Path(path).open() as f:
         rows = list(csv.reader(l for l in f if not l.startswith("#")))
-    head, body = rows[0], rows[1:]
+    head = rows[0]
+    body = [r for r in rows[1:] if r != head]  # a resumed run repeats the header
     return {h: np.array([float(r[k]) for r in body]) for k, h in enumerate(head)}
 
 

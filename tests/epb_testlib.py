@@ -47,7 +47,8 @@ def run(deck, variables, np=1, cwd=None, timeout=900, expect_ok=True):
     cmd = mpi_prefix(np) + ["stdbuf", "-o0", "-e0", EXE, "-echo", "none", "-in", str(deck),
                             "-log", str(cwd / "log.lammps"), "-var", "decks", str(DECKS)]
     for k, v in variables.items():
-        cmd += ["-var", k, str(v)]
+        # an index variable with several values: one argument each
+        cmd += ["-var", k] + ([str(x) for x in v] if isinstance(v, (list, tuple)) else [str(v)])
     p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, errors="replace", timeout=timeout)
     text = p.stdout + p.stderr
     if expect_ok and p.returncode != 0:

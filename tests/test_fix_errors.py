@@ -5,7 +5,10 @@ value, with no crash and no hang.  Cases are generated from a per-fix table
 of keywords and their kinds, so every keyword meets every fault."""
 import re
 
-from epb_testlib import ROOT, check, main_np, run
+import subprocess
+import sys
+
+from epb_testlib import MESHES, ROOT, check, main_np, run, workdir
 
 NP = main_np()
 DECK = ROOT / "tests/decks/bad_fix.in"
@@ -16,7 +19,48 @@ FIXES = {
     "slab2d": ("", {"density": ("pos", "2600"), "thickness": ("pos", "1"),
                     "ytol": ("nonneg", "0"), "inertia": ("word:disc|sphere", "disc")}, ""),
     "timestep_guard": ("", {"kmax": ("pos", "1.5e8"), "fmax": ("pos", "0.2")}, ""),
+    "tunnel_advance": ("meshes 3 shield cutterhead bulkhead",
+                       {"diameter": ("pos", "0.1"), "axis_z": ("num", "0"), "chamber": ("pos", "0.02"),
+                        "face": ("num", "0.05"), "target": ("num", "0.08"), "speed": ("nonneg", "0.1"),
+                        "progress": ("int0", "0"), "clear": ("word:yes|no", "no")}, "MACHINE"),
+    "chamber_delete": ("tunnel tbm", {"every": ("int1", "10"), "rate": ("nonneg", "0.01"),
+                                      "gain": ("nonneg", "1"), "thickness": ("pos", "1"),
+                                      "mode": ("word:rate|pressure", "rate")}, "MACHINE"),
+    "region_friction": ("tunnel tbm", {"soil_type": ("int1", "1"), "cond_type": ("int1", "2"),
+                                       "cap_depth": ("nonneg", "0.05"), "every": ("int1", "10"),
+                                       "mode": ("word:zone|sticky", "zone"), "cap": ("word:circle|ellipse", "circle")},
+                        "MACHINE"),
 }
+
+# whole-line faults: (style, line, expected message) beyond the per-keyword table
+LINE_FAULTS = [
+    ("tunnel_advance", "fix bad all tunnel_advance meshes 1 nomesh diameter 0.1 axis_z 0 chamber 0.02 face 0.05",
+     "'meshes' names no fix: 'nomesh'"),
+    ("tunnel_advance", "fix bad all tunnel_advance meshes 2 shield shield diameter 0.1 axis_z 0 chamber 0.02 face 0.05",
+     "'meshes' lists 'shield' twice"),
+    ("tunnel_advance", "fix bad all tunnel_advance meshes 1 tbm diameter 0.1 axis_z 0 chamber 0.02 face 0.05",
+     "'meshes' fix 'tbm' is style tunnel_advance, expected mesh/surface"),
+    ("tunnel_advance", "fix bad all tunnel_advance meshes 1 shield diameter 0.1 axis_z 0 chamber 0.02 face 0.05 target 0.01",
+     "'target' 0.010000 is behind 'face' 0.050000: the machine only advances"),
+    ("tunnel_advance", "fix bad all tunnel_advance meshes 1 shield axis_z 0 chamber 0.02 face 0.05",
+     "missing required keyword 'diameter'"),
+    ("tunnel_advance", "fix bad all tunnel_advance meshes 0 shield diameter 0.1 axis_z 0 chamber 0.02 face 0.05",
+     "'meshes' must be an integer >= 1, got '0'"),
+    ("chamber_delete", "fix bad all chamber_delete tunnel nofix", "'tunnel' names no fix: 'nofix'"),
+    ("chamber_delete", "fix bad all chamber_delete tunnel shield", "'tunnel' fix 'shield' is style mesh/surface, expected tunnel_advance"),
+    ("chamber_delete", "fix bad all chamber_delete every 10", "missing required keyword 'tunnel'"),
+    ("chamber_delete", "fix bad all chamber_delete tunnel tbm mode pressure bulkhead bulkhead", "mode pressure needs keyword 'pressure'"),
+    ("chamber_delete", "fix bad all chamber_delete tunnel tbm mode pressure pressure 1e4", "mode pressure needs keyword 'bulkhead'"),
+    ("chamber_delete", "fix bad all chamber_delete tunnel tbm mode pressure pressure 1e4 bulkhead shield",
+     "'bulkhead' fix 'shield' is style mesh/surface, expected mesh/surface/stress"),
+    ("region_friction", "fix bad all region_friction tunnel tbm soil_type 2 cond_type 2", "'soil_type' and 'cond_type' are both 2"),
+    ("region_friction", "fix bad all region_friction tunnel tbm cond_type 7", "'cond_type' 7 > atom types 4"),
+    ("region_friction", "fix bad all region_friction cap circle", "missing required keyword 'tunnel'"),
+    ("slab2d", "fix bad all slab2d thickness 1", "missing required keyword 'density'"),
+    ("timestep_guard", "fix bad all timestep_guard fmax 0.1", "missing required keyword 'kmax'"),
+    ("timestep_guard", "fix bad all timestep_guard kmax 1e8 fmax 2.5", "'fmax' must be < 2 (velocity Verlet's stability limit), got 2.500000"),
+    ("timestep_guard", "fix bad all timestep_guard kmax 1e30 fmax 0.2", "timestep"),
+]
 
 FAULTS = {
     "pos": [("-1", "must be > 0"), ("0", "must be > 0"), ("abc", "must be a finite number"),
@@ -26,7 +70,8 @@ FAULTS = {
                ("-inf", "must be a finite number")],
     "num": [("abc", "must be a finite number"), ("nan", "must be a finite number"), ("inf", "must be a finite number")],
     "int1": [("0", "must be an integer >= 1"), ("-3", "must be an integer >= 1"), ("2.5", "must be an integer >= 1"),
-             ("abc", "must be an integer >= 1")],
+             ("abc", "must be an integer >= 1"), ("nan", "must be an integer >= 1")],
+    "int0": [("-1", "must be an integer >= 0"), ("2.5", "must be an integer >= 0"), ("abc", "must be an integer >= 0")],
 }
 
 
@@ -44,20 +89,27 @@ def cases():
             # missing value: keyword last on the line
             yield style, " ".join(line + [key]), f"missing value for '{key}'", prelude
         yield style, f"fix bad all {style} {head} {base} frobnicate 1", "unknown keyword 'frobnicate'", prelude
+    for style, line, want in LINE_FAULTS:
+        yield style, line, want, FIXES[style][2]
 
 
 def main():
+    mesh = workdir("bad_fix_mesh")
+    subprocess.run([sys.executable, str(MESHES / "make_meshes.py"), "machine", "--out", str(mesh), "--diameter", "0.1",
+                    "--ground-height", "0.3", "--depth-ratio", "2", "--embed", "0.05", "--chamber-length", "0.02",
+                    "--travel", "0.05"], check=True, capture_output=True)
+    machine = f"include {ROOT / 'tests/decks/machine_prelude.in'}"
     n, failures = 0, []
     for style, line, want, prelude in cases():
         n += 1
-        variables = {"fixline": line}
+        variables = {"fixline": line, "meshdir": mesh}
         if prelude:
-            variables["prelude"] = prelude
+            variables["prelude"] = machine
         rc, text = run(DECK, variables, np=NP, timeout=60, expect_ok=False)
         errors = [l for l in text.splitlines() if l.startswith("ERROR")]
         expected = f"fix {style} bad: {want}"
         got = errors[0] if errors else "(no ERROR line; rc %d)" % rc
-        if rc == 0 or not errors or not got.split(" (")[0].endswith(expected) or "Segmentation" in text:
+        if rc == 0 or not errors or not got.startswith(f"ERROR: {expected}") or "Segmentation" in text:
             failures.append(f"[{line}] expected rc != 0 and 'ERROR: {expected}', got rc {rc}: {got}")
     for f in failures:
         print("FAIL", f)

@@ -1,0 +1,45 @@
+#!/usr/bin/env python3
+"""Ground generation on the tiny scene (also the fixture the tunnel tests
+read): layers deposit and settle, nothing is lost, every particle stays in
+the container, and the planar void ratio is that of a dense disc packing.
+
+  test_ground.py --np 2 --out DIR
+"""
+import pathlib
+import sys
+
+from epb_testlib import DECKS, POST, check, main_np, run, thermo_blocks
+
+sys.path.insert(0, str(POST))
+import epb_post  # noqa: E402
+
+NP = main_np()
+OUT = pathlib.Path(sys.argv[sys.argv.index("--out") + 1]).resolve()
+LAYERS = 2
+
+
+def main():
+    OUT.mkdir(parents=True, exist_ok=True)
+    _, text = run(DECKS / "ground/in.ground", {"scene": "tiny", "out": OUT, "layers": LAYERS,
+                                               "python": sys.executable}, np=NP, cwd=OUT, timeout=1200)
+    blocks = thermo_blocks(text)
+    final = blocks[-1]
+    n = int(final["Atoms"][-1])
+    p = epb_post.read_dump(OUT / "ground.dump")
+    check(len(p["x"]) == n, "particles in ground.dump against the engine's count", n, len(p["x"]))
+    check(final["ke_ratio"][-1] <= 1e-6, "kinetic energy / (N m50 g d50) at the end (settled)", "<= 1e-6",
+          final["ke_ratio"][-1])
+    # wall overlaps of a loaded contact are a small fraction of a radius
+    tol = 0.05 * p["radius"]
+    inside = ((p["x"] - p["radius"] > -tol) & (p["x"] + p["radius"] < 0.48 + tol) & (p["z"] - p["radius"] > -tol)).all()
+    check(bool(inside), "every particle inside the 0.48 m container (overlap < 5 % of r)", True, bool(inside))
+    _, _, e, e_all = epb_post.planar_void_ratio_bands(p, 5)
+    # Frictionless deposition of this grading packs at e of about 0.18-0.20;
+    # the paper's 0.196 +/- 0.005 is a target for the paper-scale ground.
+    check(0.15 < e_all < 0.24, "mean planar void ratio of the tiny ground", "0.15..0.24", round(e_all, 4))
+    check(float(max(abs(e - e_all))) < 0.06, "largest band deviation from the mean (5 bands)", "< 0.06",
+          round(float(max(abs(e - e_all))), 4))
+
+
+if __name__ == "__main__":
+    main()

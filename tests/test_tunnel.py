@@ -1,0 +1,132 @@
+#!/usr/bin/env python3
+"""The tunnelling scene on the tiny ground (fixture of test_ground.py):
+
+  invariants  machine advances exactly the set distance; exact particle
+              bookkeeping (present + removed = initial) at every history row;
+              removed area within one particle of the imported area; no
+              particle centre inside the lining behind the bulkhead
+  ranks       1 and 2 ranks: particle counts within 3 at every row, exact
+              bookkeeping on both, displacement histories within 0.1 d50
+  restart     stopping at 0.45 m with a restart file and resuming to 0.6 m
+              gives the run that went straight through
+
+  test_tunnel.py {invariants|ranks|restart} --np N --ground DIR
+"""
+import csv
+import math
+import pathlib
+import shutil
+import sys
+
+from epb_testlib import DECKS, POST, check, main_np, run, thermo_blocks, workdir
+
+sys.path.insert(0, str(POST))
+import epb_post  # noqa: E402
+
+NP = main_np()
+GROUND = pathlib.Path(sys.argv[sys.argv.index("--ground") + 1]).resolve()
+MODE = sys.argv[1]
+# a short, fast drive on the tiny scene: face from 0.3 to 0.6 m (prototype)
+CASE = {"scene": "tiny", "ground": GROUND, "speed": 0.4, "chamber_length": 0.25, "openings": 1,
+        "milestones": [0.45, 0.6], "last_milestone": 0.6, "mu_cond": 0.1, "python": sys.executable,
+        "progress": 100000}
+
+
+def drive(np=NP, **extra):
+    out = workdir("tunnel")
+    variables = dict(CASE, out=out, **extra)
+    _, text = run(DECKS / "tunnel/in.tunnel", variables, np=np, cwd=out, timeout=900)
+    return out, text
+
+
+def history(out):
+    with open(out / "history.csv") as f:
+        rows = [r for r in csv.reader(l for l in f if not l.startswith("#"))]
+    head = rows[0]
+    return [dict(zip(head, map(float, r))) for r in rows[1:] if r != head]
+
+
+def scene(out):
+    return {k: v[0] for k, v in epb_post.read_csv(out / "scene.csv").items()}
+
+
+def invariants():
+    out, text = drive()
+    s = scene(out)
+    final = thermo_blocks(text)[-1]
+    face = final["tbm"][-1]
+    target = 0.6 * s["lambda"]
+    check(abs(face - target) <= 1e-12, "final face position [m]", f"{target:.9g} exactly", f"{face:.12g}")
+    rows = history(out)
+    bad = [r for r in rows if r["accounted"] != r["initial"]]
+    check(not bad, "rows where present + removed != initial (of %d)" % len(rows), 0, len(bad))
+    amax = math.pi * (0.009 / 2) ** 2
+    worst = max(abs(r["removed_area"] - r["target_area"]) for r in rows)
+    check(worst <= amax, "largest |removed - imported| area over the drive [m2]", f"<= one 9 mm disc {amax:.3g}",
+          f"{worst:.3g}")
+    travel = rows[-1]["face_proto"] * s["lambda"] - s["embed"]
+    d_travel = rows[-1]["target_area"] / s["diameter"]
+    check(abs(d_travel - travel) < 1e-9, "imported area / D against distance travelled [m]",
+          f"{travel:.9g}", f"{d_travel:.9g}")
+    removed = rows[-1]["initial"] - rows[-1]["particles"]
+    check(removed > 0 and rows[-1]["removed_area"] > 0, "particles excavated", "> 0", removed)
+    p = epb_post.read_dump(out / "field_0.6.dump")
+    r_t = s["diameter"] / 2
+    inside = (p["x"] < face - s["chamber"]) & (abs(p["z"] - s["axis_z"]) < r_t)
+    check(int(inside.sum()) == 0, "particle centres inside the lining behind the bulkhead", 0, int(inside.sum()))
+    cond = (p["type"] == 2)
+    check(int(cond.sum()) > 0, "particles of the conditioned type in the zone", "> 0", int(cond.sum()))
+    # zone membership is refreshed every 50 steps: allow that much advance
+    slack = 50 * 2.3e-6 * 0.4
+    zone_x = p["x"][cond]
+    outside = int(((zone_x < face - s["chamber"] - slack) | (zone_x > face + s["cap_depth"] + slack)).sum())
+    check(outside == 0, "conditioned particles outside bulkhead..cap tip", 0, outside)
+
+
+def compare(a, b, what, tol):
+    """Exact comparison: same particle counts and displacement histories."""
+    ra, rb = history(a), history(b)
+    check(len(ra) == len(rb), f"history rows ({what})", len(ra), len(rb))
+    counts = sum(1 for x, y in zip(ra, rb) if x["particles"] != y["particles"])
+    check(counts == 0, f"rows whose particle counts differ ({what})", 0, counts)
+    worst = max(abs(x[k] - y[k]) for x, y in zip(ra, rb) for k in ("ax", "az", "bx", "bz", "cx", "cz"))
+    check(worst <= tol, f"largest difference of the A/B/C displacement histories [m] ({what})", f"<= {tol:g}",
+          f"{worst:.3g}")
+
+
+def compare_statistics(a, b, what, d50):
+    """1 and 2 ranks sum contact forces in different orders; the round-off
+    differences grow in a granular flow (seen from the first rows at 1e-16),
+    so the runs agree in statistics, not digit for digit."""
+    ra, rb = history(a), history(b)
+    check(len(ra) == len(rb), f"history rows ({what})", len(ra), len(rb))
+    dn = max(abs(x["particles"] - y["particles"]) for x, y in zip(ra, rb))
+    check(dn <= 3, f"largest difference in particles present at a row ({what})", "<= 3", dn)
+    for r in (ra[-1], rb[-1]):
+        check(r["accounted"] == r["initial"], f"bookkeeping at the end ({what})", r["initial"], r["accounted"])
+    for k in ("bz", "cx", "cz"):
+        rms = (sum((x[k] - y[k]) ** 2 for x, y in zip(ra, rb)) / len(ra)) ** 0.5
+        check(rms <= 0.1 * d50, f"RMS difference of history {k} [m] ({what})", f"<= 0.1 d50 = {0.1 * d50:.2g}",
+              f"{rms:.3g}")
+
+
+def ranks():
+    one, _ = drive(np=1)
+    two, _ = drive(np=2)
+    compare_statistics(one, two, "1 against 2 ranks", scene(one)["d50"])
+
+
+def restart():
+    straight, _ = drive()
+    # same machine (same target, so the same meshes), stopped at 0.45 m
+    part, _ = drive(milestones=[0.45])
+    shutil.copy(part / "tunnel_end.restart", part / "mid.restart")
+    # the machine's target comes from the deck; resume to the end
+    _, text = run(DECKS / "tunnel/in.tunnel",
+                  dict(CASE, out=part, resume=1, restart_file=part / "mid.restart", milestones="0.6"),
+                  np=NP, cwd=part, timeout=900)
+    compare(straight, part, "straight against stopped and resumed", 0.0)
+
+
+if __name__ == "__main__":
+    {"invariants": invariants, "ranks": ranks, "restart": restart}[MODE]()
