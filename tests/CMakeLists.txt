@@ -12,6 +12,7 @@ endfunction()
 epb_test(slab_mapping_np1 test_slab_mapping.py 1 120)
 epb_test(slab_mapping_np2 test_slab_mapping.py 2 120)
 epb_test(fix_errors_np1 test_fix_errors.py 1 900)
+epb_test(machine_meshes test_meshes.py 1 60)
 epb_test(zone_membership_np1 test_zone.py 1 300)
 epb_test(zone_membership_np2 test_zone.py 2 300)
 
