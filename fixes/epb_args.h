@@ -19,9 +19,7 @@ namespace epb_args {
 
 enum Bound { ANY, NONNEGATIVE, POSITIVE };
 
-inline std::string fix_name(const Fix *fix) {
-  return std::string("fix ") + fix->style + " " + fix->id;
-}
+inline std::string fix_name(const Fix *fix) { return std::string("fix ") + fix->style + " " + fix->id; }
 
 [[noreturn]] inline void fail(Error *error, const Fix *fix, const std::string &what) {
   const std::string msg = fix_name(fix) + ": " + what;
@@ -30,15 +28,13 @@ inline std::string fix_name(const Fix *fix) {
 }
 
 // The value after keyword `key` at arg[i]; stops when it is missing.
-inline const char *value_of(Error *error, const Fix *fix, int narg, char **arg, int i,
-                            const char *key) {
+inline const char *value_of(Error *error, const Fix *fix, int narg, char **arg, int i, const char *key) {
   if (i >= narg) fail(error, fix, std::string("missing value for '") + key + "'");
   return arg[i];
 }
 
 // A finite number within `bound`, else a one-line error naming key and value.
-inline double number(Error *error, const Fix *fix, const char *key, const char *text,
-                     Bound bound = ANY) {
+inline double number(Error *error, const Fix *fix, const char *key, const char *text, Bound bound = ANY) {
   char *end = nullptr;
   errno = 0;
   const double v = std::strtod(text, &end);
@@ -59,8 +55,7 @@ inline int integer(Error *error, const Fix *fix, const char *key, const char *te
   const long v = std::strtol(text, &end, 10);
   if (end == text || *end != '\0' || errno != 0 || v < lo || v > 2000000000L)
     fail(error, fix,
-         std::string("'") + key + "' must be an integer >= " + std::to_string(lo) + ", got '" +
-             text + "'");
+         std::string("'") + key + "' must be an integer >= " + std::to_string(lo) + ", got '" + text + "'");
   return static_cast<int>(v);
 }
 
@@ -76,15 +71,15 @@ inline int choice(Error *error, const Fix *fix, const char *key, const char *tex
 }
 
 // The fix with ID `fix_id` whose style starts with `style_prefix`.
-inline Fix *other_fix(Error *error, Modify *modify, const Fix *fix, const char *key,
-                      const char *fix_id, const char *style_prefix) {
+inline Fix *other_fix(Error *error, Modify *modify, const Fix *fix, const char *key, const char *fix_id,
+                      const char *style_prefix) {
   const int i = modify->find_fix(fix_id);
   if (i < 0) fail(error, fix, std::string("'") + key + "' names no fix: '" + fix_id + "'");
   Fix *other = modify->fix[i];
   if (std::strncmp(other->style, style_prefix, std::strlen(style_prefix)) != 0)
     fail(error, fix,
-         std::string("'") + key + "' fix '" + fix_id + "' is style " + other->style +
-             ", expected " + style_prefix);
+         std::string("'") + key + "' fix '" + fix_id + "' is style " + other->style + ", expected " +
+             style_prefix);
   return other;
 }
 

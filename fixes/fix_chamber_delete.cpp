@@ -46,10 +46,23 @@ const double MAX_RATE_FACTOR = 10.0;
 }  // namespace
 
 FixChamberDelete::FixChamberDelete(LAMMPS *lmp, int narg, char **arg)
-    : Fix(lmp, narg, arg), tunnel_id_(nullptr), tunnel_(nullptr), pressure_id_(nullptr),
-      pressure_fix_(nullptr), every_(100), pressure_mode_(false), area_per_metre_(-1.0),
-      p_target_(-1.0), gain_(1.0), thickness_(1.0), target_area_(0.0), removed_area_(0.0),
-      removed_(0), last_travelled_(NAN), pressure_(NAN), in_chamber_(0) {
+    : Fix(lmp, narg, arg),
+      tunnel_id_(nullptr),
+      tunnel_(nullptr),
+      pressure_id_(nullptr),
+      pressure_fix_(nullptr),
+      every_(100),
+      pressure_mode_(false),
+      area_per_metre_(-1.0),
+      p_target_(-1.0),
+      gain_(1.0),
+      thickness_(1.0),
+      target_area_(0.0),
+      removed_area_(0.0),
+      removed_(0),
+      last_travelled_(NAN),
+      pressure_(NAN),
+      in_chamber_(0) {
   using namespace epb_args;
   double rate = -1.0;
   for (int iarg = 3; iarg < narg; iarg += 2) {
@@ -77,7 +90,8 @@ FixChamberDelete::FixChamberDelete(LAMMPS *lmp, int narg, char **arg)
     }
   }
   if (!tunnel_id_) fail(error, this, "missing required keyword 'tunnel'");
-  tunnel_ = static_cast<FixTunnelAdvance *>(other_fix(error, modify, this, "tunnel", tunnel_id_, "tunnel_advance"));
+  tunnel_ =
+      static_cast<FixTunnelAdvance *>(other_fix(error, modify, this, "tunnel", tunnel_id_, "tunnel_advance"));
   if (pressure_mode_ && p_target_ < 0.0) fail(error, this, "mode pressure needs keyword 'pressure'");
   if (pressure_mode_ && !pressure_id_) fail(error, this, "mode pressure needs keyword 'bulkhead'");
   if (pressure_id_)
@@ -102,12 +116,18 @@ FixChamberDelete::FixChamberDelete(LAMMPS *lmp, int narg, char **arg)
   extvector = 0;
 }
 
+FixChamberDelete::~FixChamberDelete() {
+  free(tunnel_id_);
+  free(pressure_id_);
+}
+
 int FixChamberDelete::setmask() { return PRE_EXCHANGE; }
 
 void FixChamberDelete::init() {
   const int it = modify->find_fix(tunnel_id_);
   if (it < 0 || modify->fix[it] != tunnel_)
-    epb_args::fail(error, this, std::string("fix tunnel_advance '") + tunnel_id_ + "' was deleted or replaced");
+    epb_args::fail(error, this,
+                   std::string("fix tunnel_advance '") + tunnel_id_ + "' was deleted or replaced");
   if (pressure_id_ && modify->find_fix(pressure_id_) < 0)
     epb_args::fail(error, this, std::string("bulkhead mesh fix '") + pressure_id_ + "' was deleted");
   if (pressure_id_) pressure_fix_ = modify->fix[modify->find_fix(pressure_id_)];
@@ -166,7 +186,8 @@ void FixChamberDelete::remove(double area_wanted) {
     send[3 * k + 1] = mine[k].area;
     send[3 * k + 2] = mine[k].tag;
   }
-  MPI_Allgatherv(send.data(), nmine, MPI_DOUBLE, recv.data(), counts.data(), displs.data(), MPI_DOUBLE, world);
+  MPI_Allgatherv(send.data(), nmine, MPI_DOUBLE, recv.data(), counts.data(), displs.data(), MPI_DOUBLE,
+                 world);
   std::vector<Candidate> all(total / 3);
   for (size_t k = 0; k < all.size(); k++)
     all[k] = {recv[3 * k], recv[3 * k + 1], static_cast<int>(recv[3 * k + 2])};
@@ -215,14 +236,19 @@ double FixChamberDelete::compute_scalar() { return static_cast<double>(removed_)
 
 double FixChamberDelete::compute_vector(int n) {
   switch (n) {
-    case 0: return static_cast<double>(removed_);
-    case 1: return removed_area_;
-    case 2: return target_area_ + area_per_metre_ * (tunnel_->travelled() - last_travelled_);
+    case 0:
+      return static_cast<double>(removed_);
+    case 1:
+      return removed_area_;
+    case 2:
+      return target_area_ + area_per_metre_ * (tunnel_->travelled() - last_travelled_);
     case 3: {
       const double p = chamber_pressure();
       return std::isfinite(p) ? p : -1.0;  // -1: no bulkhead mesh given
     }
-    case 4: return in_chamber_;
-    default: return compute_vector(2) - removed_area_;
+    case 4:
+      return in_chamber_;
+    default:
+      return compute_vector(2) - removed_area_;
   }
 }

@@ -3,11 +3,13 @@
    as a servo on the chamber pressure (pressure mode).
    See doc/fix_chamber_delete.md. */
 
+// clang-format off
 #ifdef FIX_CLASS
 
 FixStyle(chamber_delete,FixChamberDelete)
 
 #else
+// clang-format on
 
 #ifndef LMP_FIX_CHAMBER_DELETE_H
 #define LMP_FIX_CHAMBER_DELETE_H
@@ -19,6 +21,9 @@ namespace LAMMPS_NS {
 class FixChamberDelete : public Fix {
  public:
   FixChamberDelete(class LAMMPS *, int, char **);
+  FixChamberDelete(const FixChamberDelete &) = delete;
+  FixChamberDelete &operator=(const FixChamberDelete &) = delete;
+  ~FixChamberDelete() override;
   int setmask() override;
   void init() override;
   void setup(int) override;
@@ -34,20 +39,20 @@ class FixChamberDelete : public Fix {
 
   char *tunnel_id_;
   class FixTunnelAdvance *tunnel_;
-  char *pressure_id_;     // mesh/surface/stress fix of the bulkhead (pressure mode)
+  char *pressure_id_;  // mesh/surface/stress fix of the bulkhead (pressure mode)
   class Fix *pressure_fix_;
-  int every_;             // steps between removals
+  int every_;  // steps between removals
   bool pressure_mode_;
-  double area_per_metre_; // [m2/m] area to remove per metre of advance (rate mode)
-  double p_target_;       // [Pa] chamber pressure to hold (pressure mode)
-  double gain_;           // removal rate change per relative pressure error
-  double thickness_;      // [m] slab thickness the pressure is per
-  double target_area_;    // [m2] area that should be gone by now
-  double removed_area_;   // [m2]
-  bigint removed_;        // particles
-  double last_travelled_; // [m]
-  double pressure_;       // [Pa] last measured
-  int in_chamber_;        // particles in the chamber at the last removal
+  double area_per_metre_;  // [m2/m] area to remove per metre of advance (rate mode)
+  double p_target_;        // [Pa] chamber pressure to hold (pressure mode)
+  double gain_;            // removal rate change per relative pressure error
+  double thickness_;       // [m] slab thickness the pressure is per
+  double target_area_;     // [m2] area that should be gone by now
+  double removed_area_;    // [m2]
+  bigint removed_;         // particles
+  double last_travelled_;  // [m]
+  double pressure_;        // [Pa] last measured
+  int in_chamber_;         // particles in the chamber at the last removal
 };
 
 }  // namespace LAMMPS_NS

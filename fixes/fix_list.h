@@ -1,7 +1,8 @@
 // The project's fix styles: one line per style.  Adding a fix is its two
 // files in fixes/ plus one line here.
+#include "fix_chamber_delete.h"
+#include "fix_region_friction.h"
 #include "fix_slab2d.h"
 #include "fix_timestep_guard.h"
 #include "fix_tunnel_advance.h"
-#include "fix_chamber_delete.h"
-#include "fix_region_friction.h"
+#include "fix_shear_platen.h"

@@ -32,8 +32,17 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixRegionFriction::FixRegionFriction(LAMMPS *lmp, int narg, char **arg)
-    : Fix(lmp, narg, arg), tunnel_id_(nullptr), tunnel_(nullptr), soil_type_(1), cond_type_(2),
-      sticky_(false), ellipse_(false), cap_depth_(-1.0), every_(100), conditioned_(0), reverted_(0) {
+    : Fix(lmp, narg, arg),
+      tunnel_id_(nullptr),
+      tunnel_(nullptr),
+      soil_type_(1),
+      cond_type_(2),
+      sticky_(false),
+      ellipse_(false),
+      cap_depth_(-1.0),
+      every_(100),
+      conditioned_(0),
+      reverted_(0) {
   using namespace epb_args;
   for (int iarg = 3; iarg < narg; iarg += 2) {
     const char *key = arg[iarg];
@@ -59,12 +68,16 @@ FixRegionFriction::FixRegionFriction(LAMMPS *lmp, int narg, char **arg)
     }
   }
   if (!tunnel_id_) fail(error, this, "missing required keyword 'tunnel'");
-  tunnel_ = static_cast<FixTunnelAdvance *>(other_fix(error, modify, this, "tunnel", tunnel_id_, "tunnel_advance"));
+  tunnel_ =
+      static_cast<FixTunnelAdvance *>(other_fix(error, modify, this, "tunnel", tunnel_id_, "tunnel_advance"));
   if (soil_type_ > atom->ntypes)
-    fail(error, this, "'soil_type' " + std::to_string(soil_type_) + " > atom types " + std::to_string(atom->ntypes));
+    fail(error, this,
+         "'soil_type' " + std::to_string(soil_type_) + " > atom types " + std::to_string(atom->ntypes));
   if (cond_type_ > atom->ntypes)
-    fail(error, this, "'cond_type' " + std::to_string(cond_type_) + " > atom types " + std::to_string(atom->ntypes));
-  if (soil_type_ == cond_type_) fail(error, this, "'soil_type' and 'cond_type' are both " + std::to_string(soil_type_));
+    fail(error, this,
+         "'cond_type' " + std::to_string(cond_type_) + " > atom types " + std::to_string(atom->ntypes));
+  if (soil_type_ == cond_type_)
+    fail(error, this, "'soil_type' and 'cond_type' are both " + std::to_string(soil_type_));
   if (cap_depth_ < 0.0) cap_depth_ = tunnel_->radius();  // default: a half disc ahead of the face
 
   force_reneighbor = 1;
@@ -77,12 +90,15 @@ FixRegionFriction::FixRegionFriction(LAMMPS *lmp, int narg, char **arg)
   extvector = 0;
 }
 
+FixRegionFriction::~FixRegionFriction() { free(tunnel_id_); }
+
 int FixRegionFriction::setmask() { return PRE_EXCHANGE; }
 
 void FixRegionFriction::init() {
   const int it = modify->find_fix(tunnel_id_);
   if (it < 0 || modify->fix[it] != tunnel_)
-    epb_args::fail(error, this, std::string("fix tunnel_advance '") + tunnel_id_ + "' was deleted or replaced");
+    epb_args::fail(error, this,
+                   std::string("fix tunnel_advance '") + tunnel_id_ + "' was deleted or replaced");
 }
 
 bool FixRegionFriction::in_zone(double x, double z) const {

@@ -3,11 +3,13 @@
    tunnel_advance machine) the atom type of conditioned soil, whose
    type-pair friction is mu_c.  See doc/fix_region_friction.md. */
 
+// clang-format off
 #ifdef FIX_CLASS
 
 FixStyle(region_friction,FixRegionFriction)
 
 #else
+// clang-format on
 
 #ifndef LMP_FIX_REGION_FRICTION_H
 #define LMP_FIX_REGION_FRICTION_H
@@ -19,6 +21,9 @@ namespace LAMMPS_NS {
 class FixRegionFriction : public Fix {
  public:
   FixRegionFriction(class LAMMPS *, int, char **);
+  FixRegionFriction(const FixRegionFriction &) = delete;
+  FixRegionFriction &operator=(const FixRegionFriction &) = delete;
+  ~FixRegionFriction() override;
   int setmask() override;
   void init() override;
   void setup_pre_exchange() override;
@@ -36,8 +41,8 @@ class FixRegionFriction : public Fix {
   class FixTunnelAdvance *tunnel_;
   int soil_type_, cond_type_;
   bool sticky_;
-  bool ellipse_;        // cap shape: half ellipse, else circular segment
-  double cap_depth_;    // [m] how far the cap reaches ahead of the face
+  bool ellipse_;      // cap shape: half ellipse, else circular segment
+  double cap_depth_;  // [m] how far the cap reaches ahead of the face
   int every_;
   bigint conditioned_, reverted_;  // switches since the fix was defined
 };

@@ -63,8 +63,7 @@ FixSlab2d::FixSlab2d(LAMMPS *lmp, int narg, char **arg)
 int FixSlab2d::setmask() { return PRE_FINAL_INTEGRATE; }
 
 void FixSlab2d::init() {
-  if (strcmp(update->integrate_style, "verlet") != 0)
-    epb_args::fail(error, this, "needs run_style verlet");
+  if (strcmp(update->integrate_style, "verlet") != 0) epb_args::fail(error, this, "needs run_style verlet");
   // A centre off the plane means the deck built a 3D packing: refuse it
   // rather than silently flattening it.
   int bad = 0;
@@ -72,7 +71,8 @@ void FixSlab2d::init() {
     if ((atom->mask[i] & groupbit) && std::fabs(atom->x[i][1]) > ymax_) bad = 1;
   int any_bad = 0;
   MPI_Allreduce(&bad, &any_bad, 1, MPI_INT, MPI_MAX, world);
-  if (any_bad) epb_args::fail(error, this, "a particle centre has |y| > ytol: the slab needs centres on y = 0");
+  if (any_bad)
+    epb_args::fail(error, this, "a particle centre has |y| > ytol: the slab needs centres on y = 0");
   // In init, before any fix's setup, so fixes that read masses in setup
   // (fix timestep_guard) see the disc masses.
   assign_disc_mass();

@@ -1,11 +1,13 @@
 /* fix slab2d: makes a layer of spheres with centres on y = 0 behave as the
    unit-thickness discs of a 2D (PFC2D-style) model.  See doc/fix_slab2d.md. */
 
+// clang-format off
 #ifdef FIX_CLASS
 
 FixStyle(slab2d,FixSlab2d)
 
 #else
+// clang-format on
 
 #ifndef LMP_FIX_SLAB2D_H
 #define LMP_FIX_SLAB2D_H
@@ -27,10 +29,10 @@ class FixSlab2d : public Fix {
   void assign_disc_mass();
   void lock_out_of_plane();
 
-  double disc_density_;   // [kg/m3] material density of the 2D discs
-  double thickness_;      // [m] disc thickness the 2D model assumes
-  double torque_scale_;   // sphere inertia / disc inertia, 1 when off
-  double ymax_;           // [m] largest |y| of a centre accepted at setup
+  double disc_density_;  // [kg/m3] material density of the 2D discs
+  double thickness_;     // [m] disc thickness the 2D model assumes
+  double torque_scale_;  // sphere inertia / disc inertia, 1 when off
+  double ymax_;          // [m] largest |y| of a centre accepted at setup
 };
 
 }  // namespace LAMMPS_NS

@@ -35,8 +35,8 @@ FixTimestepGuard::FixTimestepGuard(LAMMPS *lmp, int narg, char **arg)
   }
   if (kmax_ < 0.0) fail(error, this, "missing required keyword 'kmax'");
   if (fraction_ >= 2.0)
-    fail(error, this, "'fmax' must be < 2 (velocity Verlet's stability limit), got " +
-                          std::to_string(fraction_));
+    fail(error, this,
+         "'fmax' must be < 2 (velocity Verlet's stability limit), got " + std::to_string(fraction_));
   if (!atom->rmass_flag) fail(error, this, "needs per-particle masses (atom_style sphere)");
   scalar_flag = 1;  // dt / sqrt(m_min / kmax) of the current run
   global_freq = 1;
@@ -65,9 +65,8 @@ void FixTimestepGuard::setup(int /*vflag*/) {
   const double dt_limit = fraction_ * std::sqrt(m / kmax_);
   if (update->dt > dt_limit) {
     char msg[256];
-    snprintf(msg, sizeof msg,
-             "timestep %g s exceeds fmax %g * sqrt(m_min %g kg / kmax %g N/m) = %g s", update->dt,
-             fraction_, m, kmax_, dt_limit);
+    snprintf(msg, sizeof msg, "timestep %g s exceeds fmax %g * sqrt(m_min %g kg / kmax %g N/m) = %g s",
+             update->dt, fraction_, m, kmax_, dt_limit);
     epb_args::fail(error, this, msg);
   }
 }

@@ -2,11 +2,13 @@
    fraction of the critical step of the lightest particle on the stiffest
    spring.  See doc/fix_timestep_guard.md. */
 
+// clang-format off
 #ifdef FIX_CLASS
 
 FixStyle(timestep_guard,FixTimestepGuard)
 
 #else
+// clang-format on
 
 #ifndef LMP_FIX_TIMESTEP_GUARD_H
 #define LMP_FIX_TIMESTEP_GUARD_H

@@ -32,9 +32,20 @@ using namespace FixConst;
 
 FixTunnelAdvance::FixTunnelAdvance(LAMMPS *lmp, int narg, char **arg)
     : Fix(lmp, narg, arg),
-      diameter_(-1.0), axis_z_(NAN), chamber_length_(-1.0), face_start_(NAN), face_(NAN),
-      target_(NAN), speed_(0.1), clear_(true), placed_(false), removed_(0), v_now_(0.0),
-      progress_(0), wall_start_(0.0), face_at_setup_(0.0) {
+      diameter_(-1.0),
+      axis_z_(NAN),
+      chamber_length_(-1.0),
+      face_start_(NAN),
+      face_(NAN),
+      target_(NAN),
+      speed_(0.1),
+      clear_(true),
+      placed_(false),
+      removed_(0),
+      v_now_(0.0),
+      progress_(0),
+      wall_start_(0.0),
+      face_at_setup_(0.0) {
   using namespace epb_args;
   for (int iarg = 3; iarg < narg;) {
     const char *key = arg[iarg];
@@ -76,8 +87,9 @@ FixTunnelAdvance::FixTunnelAdvance(LAMMPS *lmp, int narg, char **arg)
   if (std::isnan(face_start_)) fail(error, this, "missing required keyword 'face'");
   if (std::isnan(target_)) target_ = face_start_;
   if (target_ < face_start_)
-    fail(error, this, "'target' " + std::to_string(target_) + " is behind 'face' " +
-                          std::to_string(face_start_) + ": the machine only advances");
+    fail(error, this,
+         "'target' " + std::to_string(target_) + " is behind 'face' " + std::to_string(face_start_) +
+             ": the machine only advances");
   for (char *mid : mesh_ids_) {
     Fix *f = other_fix(error, modify, this, "meshes", mid, "mesh/surface");
     meshes_.push_back(static_cast<FixMesh *>(f));
@@ -123,7 +135,8 @@ void FixTunnelAdvance::init() {
       epb_args::fail(error, this, std::string("mesh fix '") + mesh_ids_[k] + "' was deleted or replaced");
   check_meshes_stay_in_box();
   if (modify->n_fixes_style("move/mesh") > 0 && comm->me == 0)
-    error->warning(FLERR, "fix tunnel_advance: a fix move/mesh is defined: it must not move the machine meshes");
+    error->warning(FLERR,
+                   "fix tunnel_advance: a fix move/mesh is defined: it must not move the machine meshes");
 }
 
 void FixTunnelAdvance::check_meshes_stay_in_box() {
@@ -136,11 +149,14 @@ void FixTunnelAdvance::check_meshes_stay_in_box() {
     const double *blo = domain->boxlo, *bhi = domain->boxhi;
     const double tol = 1e-9 * (bhi[0] - blo[0]);
     char msg[320];
-    if (lo[0] < blo[0] - tol || hi[0] + ahead > bhi[0] + tol || lo[2] < blo[2] - tol || hi[2] > bhi[2] + tol) {
-      snprintf(msg, sizeof msg,
-               "mesh '%s' spans x %g..%g m (%g m at the target), z %g..%g m: outside the box x %g..%g, z %g..%g "
-               "(the lining trails the machine: make the ground with room left of x = 0, decks/ground -var x_left)",
-               mesh_ids_[k], lo[0], hi[0], hi[0] + ahead, lo[2], hi[2], blo[0], bhi[0], blo[2], bhi[2]);
+    if (lo[0] < blo[0] - tol || hi[0] + ahead > bhi[0] + tol || lo[2] < blo[2] - tol ||
+        hi[2] > bhi[2] + tol) {
+      snprintf(
+          msg, sizeof msg,
+          "mesh '%s' spans x %g..%g m (%g m at the target), z %g..%g m: outside the box x %g..%g, z %g..%g "
+          "(the lining trails the machine: make the ground with room left of x = 0, decks/ground -var "
+          "x_left)",
+          mesh_ids_[k], lo[0], hi[0], hi[0] + ahead, lo[2], hi[2], blo[0], bhi[0], blo[2], bhi[2]);
       epb_args::fail(error, this, msg);
     }
   }
@@ -170,8 +186,9 @@ void FixTunnelAdvance::clear_machine_footprint() {
   removed_ += epb_delete::delete_local(lmp, gone);
   if (comm->me == 0) {
     char msg[160];
-    snprintf(msg, sizeof msg, "fix tunnel_advance %s: placed at face x = %g m, removed %ld overlapping particles\n",
-             id, face_, static_cast<long>(removed_));
+    snprintf(msg, sizeof msg,
+             "fix tunnel_advance %s: placed at face x = %g m, removed %ld overlapping particles\n", id, face_,
+             static_cast<long>(removed_));
     if (screen) fputs(msg, screen);
     if (logfile) fputs(msg, logfile);
   }
@@ -187,7 +204,8 @@ void FixTunnelAdvance::setup(int /*vflag*/) {
   for (FixMesh *m : meshes_) {
     CustomValueTracker &p = m->mesh()->prop();
     if (!p.getElementProperty<MultiVectorContainer<double, 3, 3> >("v"))
-      p.addElementProperty<MultiVectorContainer<double, 3, 3> >("v", "comm_none", "frame_general", "restart_no");
+      p.addElementProperty<MultiVectorContainer<double, 3, 3> >("v", "comm_none", "frame_general",
+                                                                "restart_no");
   }
   move_meshes(0.0, 0.0);
   wall_start_ = MPI_Wtime();
@@ -265,9 +283,13 @@ double FixTunnelAdvance::compute_scalar() { return face_; }
 
 double FixTunnelAdvance::compute_vector(int n) {
   switch (n) {
-    case 0: return face_;
-    case 1: return travelled();
-    case 2: return v_now_;
-    default: return static_cast<double>(removed_);
+    case 0:
+      return face_;
+    case 1:
+      return travelled();
+    case 2:
+      return v_now_;
+    default:
+      return static_cast<double>(removed_);
   }
 }

@@ -1,11 +1,13 @@
 /* fix tunnel_advance: the EPB machine (shield, cutterhead, bulkhead meshes)
    advancing through the ground at a set rate.  See doc/fix_tunnel_advance.md. */
 
+// clang-format off
 #ifdef FIX_CLASS
 
 FixStyle(tunnel_advance,FixTunnelAdvance)
 
 #else
+// clang-format on
 
 #ifndef LMP_FIX_TUNNEL_ADVANCE_H
 #define LMP_FIX_TUNNEL_ADVANCE_H
@@ -19,6 +21,8 @@ namespace LAMMPS_NS {
 class FixTunnelAdvance : public Fix {
  public:
   FixTunnelAdvance(class LAMMPS *, int, char **);
+  FixTunnelAdvance(const FixTunnelAdvance &) = delete;
+  FixTunnelAdvance &operator=(const FixTunnelAdvance &) = delete;
   ~FixTunnelAdvance() override;
   int setmask() override;
   void post_create() override;
@@ -35,12 +39,12 @@ class FixTunnelAdvance : public Fix {
 
   // Machine geometry, current position: read by chamber_delete and
   // region_friction so that one fix owns where the machine is.
-  double face() const { return face_; }          // [m] x of the cutterhead
+  double face() const { return face_; }  // [m] x of the cutterhead
   double bulkhead() const { return face_ - chamber_length_; }
-  double axis_z() const { return axis_z_; }      // [m]
+  double axis_z() const { return axis_z_; }  // [m]
   double radius() const { return 0.5 * diameter_; }
   double diameter() const { return diameter_; }
-  double speed() const { return speed_; }        // [m/s] set advance rate
+  double speed() const { return speed_; }  // [m/s] set advance rate
   double travelled() const { return face_ - face_start_; }
   bool in_chamber(double x, double z) const;
 
@@ -53,16 +57,16 @@ class FixTunnelAdvance : public Fix {
   std::vector<class FixMesh *> meshes_;
   std::vector<char *> mesh_ids_;
   double diameter_, axis_z_, chamber_length_;
-  double face_start_;   // [m] face x when first placed
-  double face_;         // [m] face x now
-  double target_;       // [m] face x to stop at
-  double speed_;        // [m/s]
-  bool clear_;          // remove particles overlapping the machine at placement
-  bool placed_;         // placement (and its clearing) done
-  bigint removed_;      // particles removed at placement
-  double v_now_;        // [m/s] machine speed this step
-  int progress_;        // steps between progress lines, 0 = none
-  double wall_start_;   // [s] MPI_Wtime at setup, for the ETA
+  double face_start_;  // [m] face x when first placed
+  double face_;        // [m] face x now
+  double target_;      // [m] face x to stop at
+  double speed_;       // [m/s]
+  bool clear_;         // remove particles overlapping the machine at placement
+  bool placed_;        // placement (and its clearing) done
+  bigint removed_;     // particles removed at placement
+  double v_now_;       // [m/s] machine speed this step
+  int progress_;       // steps between progress lines, 0 = none
+  double wall_start_;  // [s] MPI_Wtime at setup, for the ETA
   double face_at_setup_;
 };
 

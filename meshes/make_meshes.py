@@ -29,9 +29,19 @@ def strip(p0, p1, half):
     return [(a, b, c), (a, c, d)]
 
 
-def write_stl(path, name, segments, half):
+def split(p0, p1, max_len):
+    """The segment p0-p1 in pieces no longer than max_len: LIGGGHTS bins mesh
+    elements by their bounding box and warns of highly skewed elements; a
+    long thin strip of two triangles is both."""
+    n = max(1, math.ceil(math.dist(p0, p1) / max_len))
+    pts = [(p0[0] + (p1[0] - p0[0]) * k / n, p0[1] + (p1[1] - p0[1]) * k / n) for k in range(n + 1)]
+    return list(zip(pts[:-1], pts[1:]))
+
+
+def write_stl(path, name, segments, half, max_len):
     lines = [f"solid {name}"]
-    for p0, p1 in segments:
+    pieces = [q for p0, p1 in segments for q in split(p0, p1, max_len)]
+    for p0, p1 in pieces:
         for tri in strip(p0, p1, half):
             u = [tri[1][k] - tri[0][k] for k in range(3)]
             v = [tri[2][k] - tri[0][k] for k in range(3)]
@@ -96,6 +106,8 @@ def main(argv=None):
     for name in ("box", "machine"):
         p = sub.add_parser(name)
         p.add_argument("--out", required=True, type=pathlib.Path)
+        p.add_argument("--max-segment", type=float, default=0.01,
+                       help="[m] longest element along a wall (2 triangles each)")
         p.add_argument("--half-thickness", type=float, default=0.004,
                        help="[m] half width of the wall strips across the slab (centres are on y = 0)")
     b = sub.choices["box"]
@@ -118,7 +130,7 @@ def main(argv=None):
     else:
         meshes = machine_segments(a)
     for name, segs in meshes.items():
-        write_stl(a.out / f"{name}.stl", name, segs, a.half_thickness)
+        write_stl(a.out / f"{name}.stl", name, segs, a.half_thickness, a.max_segment)
     print(" ".join(str(a.out / f"{n}.stl") for n in meshes))
 
 

@@ -65,6 +65,9 @@ def main(argv=None):
                     help="[m2] instead of --count: add discs until their total area reaches this")
     ap.add_argument("--type", type=int, default=1)
     ap.add_argument("--density", type=float, default=2600.0, help="[kg/m3] (fix slab2d sets disc masses)")
+    ap.add_argument("--pitch", type=float, default=0.0,
+                    help="[m] grid pitch (default 1.02 x largest diameter); a row that must tile a periodic "
+                         "width exactly uses width / n")
     ap.add_argument("--first-id", type=int, default=1)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--out", type=pathlib.Path, required=True)
@@ -72,9 +75,11 @@ def main(argv=None):
     if a.size_scale <= 0:
         sys.exit(f"make_packing.py: --size-scale must be > 0, got {a.size_scale}")
     curve = parse_curve(a.grading, a.size_scale)
-    pitch = curve[-1][0] * 1.02
-    nx = int((a.x1 - a.x0) / pitch)
-    nz = int((a.z1 - a.z0) / pitch)
+    pitch = a.pitch or curve[-1][0] * 1.02
+    if pitch < curve[-1][0]:
+        sys.exit(f"make_packing.py: --pitch {pitch} is below the largest diameter {curve[-1][0]}")
+    nx = int((a.x1 - a.x0) / pitch + 1e-9)
+    nz = int((a.z1 - a.z0) / pitch + 1e-9)
     capacity = nx * nz
     rng = random.Random(a.seed)
     if a.solid_area > 0:

@@ -1,0 +1,71 @@
+#!/usr/bin/env python3
+"""Slump test results (decks/slump/in.slump), in the form of the paper's Fig. 2:
+final surface profile per friction, slumped height and run-out.
+
+  slump_results.py runs/slump_mu0.5 runs/slump_mu0.3 ... --out PLOTS
+"""
+import argparse
+import pathlib
+import re
+import sys
+
+import numpy as np
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import epb_post  # noqa: E402
+
+
+def profile(p, bin_width):
+    """Surface height (top of the highest particle) per x-bin."""
+    x, top = p["x"], p["z"] + p["radius"]
+    edges = np.arange(x.min() - bin_width, x.max() + 2 * bin_width, bin_width)
+    idx = np.digitize(x, edges)
+    xs, hs = [], []
+    for k in np.unique(idx):
+        xs.append(0.5 * (edges[k - 1] + edges[k]))
+        hs.append(top[idx == k].max())
+    return np.array(xs), np.array(hs)
+
+
+def summarize(run):
+    p = epb_post.read_dump(run / "slump.dump")
+    d50 = epb_post.grading(p["radius"])["d50"]
+    xs, hs = profile(p, 2 * d50)
+    height = float(hs.max())
+    runout = float((p["x"] + p["radius"]).max() - (p["x"] - p["radius"]).min())
+    return {"height": height, "height_d50": height / d50, "runout": runout, "n": len(p["x"])}, xs, hs, p
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("runs", nargs="+", type=pathlib.Path)
+    ap.add_argument("--out", type=pathlib.Path, required=True)
+    a = ap.parse_args(argv)
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    a.out.mkdir(parents=True, exist_ok=True)
+    fig, axes = plt.subplots(len(a.runs) + 1, 1, figsize=(8, 1.8 * (len(a.runs) + 1)))
+    rows = []
+    for k, run in enumerate(a.runs):
+        m = re.search(r"mu([0-9.]+)$", run.name)
+        mu = m.group(1) if m else run.name
+        s, xs, hs, p = summarize(run)
+        rows.append((mu, f"{s['height']:.5f}", f"{s['height_d50']:.2f}", f"{s['runout']:.4f}", s["n"]))
+        axes[0].plot(xs, hs, label=f"mu={mu}")
+        ax = axes[k + 1]
+        ax.scatter(p["x"], p["z"], s=1, c="tab:brown")
+        ax.set_aspect("equal")
+        ax.set_title(f"mu={mu}: slumped height {s['height'] * 1e3:.0f} mm ({s['height_d50']:.1f} d50)", fontsize=8)
+        print(f"mu {mu}: height {s['height']:.4f} m = {s['height_d50']:.2f} d50, run-out {s['runout']:.3f} m, "
+              f"{s['n']} particles")
+    axes[0].set_ylabel("surface [m]")
+    axes[0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(a.out / "slump.png", dpi=120)
+    epb_post.write_csv(a.out / "slump.csv", ["mu", "height_m", "height_over_d50", "runout_m", "particles"], rows)
+    print(f"wrote {a.out / 'slump.png'} {a.out / 'slump.csv'}")
+
+
+if __name__ == "__main__":
+    main()
