@@ -63,7 +63,8 @@ def main(argv=None):
     ap.add_argument("--np", type=int, default=2, help="MPI ranks per run")
     ap.add_argument("--runs", type=pathlib.Path, default=ROOT / "runs")
     ap.add_argument("--cases", default="0.5,0", help="mu_cond values, comma separated (the paper: 0.5,0.3,0.1,0)")
-    ap.add_argument("--milestones", default="0.9,1.4", help="face positions [m, prototype]; the last is the stop")
+    ap.add_argument("--milestones", default="0.6,0.9",
+                    help="face positions [m, prototype]; the last is the stop (the paper: 0.9,1.4,1.9,3.4)")
     ap.add_argument("--progress", type=int, default=20000, help="steps between progress lines")
     a = ap.parse_args(argv)
     a.layers = a.layers or (15 if a.scene == "paper" else 5)

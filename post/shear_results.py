@@ -16,6 +16,19 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import epb_post  # noqa: E402
 
 
+def specimen_void_ratio(run):
+    """Planar void ratio between the platen centre lines before shearing: the
+    platens are straight rows (equal z), half of each platen disc lies inside."""
+    p = epb_post.read_dump(run / "specimen.dump")
+    z, r, x = p["z"], p["radius"], p["x"]
+    bottom = np.abs(z - z.min()) < 1e-9
+    top = np.abs(z - z.max()) < 1e-9
+    width = float(np.max(x) - np.min(x)) * len(x[bottom]) / max(len(x[bottom]) - 1, 1)
+    area = width * (z.max() - z.min())
+    solid = np.sum(np.pi * r[~bottom & ~top] ** 2) + 0.5 * np.sum(np.pi * r[bottom | top] ** 2)
+    return float((area - solid) / solid)
+
+
 def summarize(run, tail=0.3):
     """Peak and critical-state stress ratio (mean over the last `tail` of the
     shear), and the final vertical displacement (positive: dilation)."""
@@ -24,7 +37,7 @@ def summarize(run, tail=0.3):
     last = h["stress_ratio"][int((1 - tail) * n):]
     return {"peak": float(h["stress_ratio"].max()), "critical": float(last.mean()),
             "critical_sd": float(last.std()), "dz_final": float(h["vertical_displacement"][-1]),
-            "dz_min": float(h["vertical_displacement"].min())}, h
+            "dz_min": float(h["vertical_displacement"].min()), "e0": specimen_void_ratio(run)}, h
 
 
 def main(argv=None):
@@ -44,9 +57,9 @@ def main(argv=None):
         s, h = summarize(run)
         sa.plot(h["shear_displacement"] * 1e3, h["stress_ratio"], label=f"mu={mu}")
         va.plot(h["shear_displacement"] * 1e3, h["vertical_displacement"] * 1e3, label=f"mu={mu}")
-        rows.append((mu, f"{s['peak']:.4f}", f"{s['critical']:.4f}", f"{s['critical_sd']:.4f}",
+        rows.append((mu, f"{s['e0']:.4f}", f"{s['peak']:.4f}", f"{s['critical']:.4f}", f"{s['critical_sd']:.4f}",
                      f"{s['dz_final'] * 1e3:.4f}"))
-        print(f"mu {mu}: peak {s['peak']:.3f}, critical state {s['critical']:.3f} +/- {s['critical_sd']:.3f}, "
+        print(f"mu {mu}: initial planar void ratio {s['e0']:.3f}, peak {s['peak']:.3f}, critical state {s['critical']:.3f} +/- {s['critical_sd']:.3f}, "
               f"final vertical displacement {s['dz_final'] * 1e3:+.3f} mm")
     p = epb_post.read_dump(a.runs[0] / "specimen.dump")
     d = np.sort(2 * p["radius"])
@@ -67,7 +80,7 @@ def main(argv=None):
         axx.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(a.out / "shear.png", dpi=120)
-    epb_post.write_csv(a.out / "shear.csv", ["mu", "peak_ratio", "critical_ratio", "critical_sd", "final_dz_mm"], rows)
+    epb_post.write_csv(a.out / "shear.csv", ["mu", "initial_planar_void_ratio", "peak_ratio", "critical_ratio", "critical_sd", "final_dz_mm"], rows)
     print(f"wrote {a.out / 'shear.png'} {a.out / 'shear.csv'}")
 
 

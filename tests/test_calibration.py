@@ -4,7 +4,7 @@
   shear  specimen 0.1 x 0.05 m sheared 15 % for friction 0.5 and 0: the
          servo holds the normal stress within 5 %; strength falls with
          friction; friction 0.5 ends above friction 0 in vertical displacement
-  slump  column 0.05 x 0.1 m for friction 0.5 and 0: no particle lost; the
+  slump  column 0.04 x 0.08 m for friction 0.5 and 0: no particle lost; the
          slumped height falls with friction; friction 0 spreads to at most
          3 d50 thick (the paper: two particle sizes)
 
@@ -27,7 +27,7 @@ def shear():
     for mu in (0.5, 0.0):
         out = workdir(f"shear_mu{mu:g}")
         run(DECKS / "shear/in.shear", {"out": out, "mu_soil": mu, "width": 0.1, "height": 0.05, "shear_strain": 0.15,
-                                       "shear_rate": 1.0, "python": sys.executable}, np=NP, cwd=out, timeout=900)
+                                       "shear_rate": 0.5, "gain": 0.5, "python": sys.executable}, np=NP, cwd=out, timeout=900)
         s, h = shear_results.summarize(out)
         n = len(h["sigma_n"])
         sig = h["sigma_n"][n // 2:]
@@ -45,8 +45,8 @@ def slump():
     got = {}
     for mu in (0.5, 0.0):
         out = workdir(f"slump_mu{mu:g}")
-        run(DECKS / "slump/in.slump", {"out": out, "mu_soil": mu, "col_width": 0.05, "col_height": 0.1,
-                                       "floor": 0.6, "lift_speed": 0.5, "python": sys.executable},
+        run(DECKS / "slump/in.slump", {"out": out, "mu_soil": mu, "col_width": 0.04, "col_height": 0.08,
+                                       "floor": 0.4, "lift_speed": 0.5, "python": sys.executable},
             np=NP, cwd=out, timeout=900)
         got[mu], *_ = slump_results.summarize(out)
     check(got[0.5]["height"] > got[0.0]["height"], "slumped height [m], mu 0.5 against mu 0",
