@@ -10,8 +10,10 @@
 // normal force on the bulkhead mesh per unit area: more is removed when the
 // chamber is over-pressured, less when under, as an EPB operator does.
 //
-// Which particles go: those nearest the bulkhead first (the conveyor intake
-// is at the back of the chamber), ties broken by atom ID.  The choice is made
+// Which particles go: the lowest first (the screw conveyor's intake is at the
+// invert of the chamber, against the bulkhead), then the nearest the
+// bulkhead, ties broken by atom ID; the soil above stays against the
+// bulkhead, whose load is the chamber pressure.  The choice is made
 // from the gathered candidates of all ranks, so 1 and N ranks remove the same
 // particles.  Removal happens in pre_exchange on steps this fix forces to be
 // reneighbouring steps, so no neighbour list or ghost refers to a removed
@@ -38,6 +40,7 @@ using namespace FixConst;
 
 namespace {
 struct Candidate {
+  double z;
   double x;
   double area;
   int tag;
@@ -168,11 +171,12 @@ void FixChamberDelete::remove(double area_wanted) {
   std::vector<Candidate> mine;
   for (int i = 0; i < atom->nlocal; i++)
     if ((atom->mask[i] & groupbit) && tunnel_->in_chamber(x[i][0], x[i][2]))
-      mine.push_back({x[i][0], M_PI * r[i] * r[i], atom->tag[i]});
+      mine.push_back({x[i][2], x[i][0], M_PI * r[i] * r[i], atom->tag[i]});
 
   // gather every rank's candidates (the chamber holds few particles)
   const int nprocs = comm->nprocs;
-  int nmine = static_cast<int>(mine.size()) * 3;
+  const int W = 4;  // doubles per candidate
+  int nmine = static_cast<int>(mine.size()) * W;
   std::vector<int> counts(nprocs), displs(nprocs);
   MPI_Allgather(&nmine, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
   int total = 0;
@@ -182,20 +186,23 @@ void FixChamberDelete::remove(double area_wanted) {
   }
   std::vector<double> send(nmine), recv(total);
   for (size_t k = 0; k < mine.size(); k++) {
-    send[3 * k] = mine[k].x;
-    send[3 * k + 1] = mine[k].area;
-    send[3 * k + 2] = mine[k].tag;
+    send[W * k] = mine[k].z;
+    send[W * k + 1] = mine[k].x;
+    send[W * k + 2] = mine[k].area;
+    send[W * k + 3] = mine[k].tag;
   }
   MPI_Allgatherv(send.data(), nmine, MPI_DOUBLE, recv.data(), counts.data(), displs.data(), MPI_DOUBLE,
                  world);
-  std::vector<Candidate> all(total / 3);
+  std::vector<Candidate> all(total / W);
   for (size_t k = 0; k < all.size(); k++)
-    all[k] = {recv[3 * k], recv[3 * k + 1], static_cast<int>(recv[3 * k + 2])};
+    all[k] = {recv[W * k], recv[W * k + 1], recv[W * k + 2], static_cast<int>(recv[W * k + 3])};
   in_chamber_ = static_cast<int>(all.size());
   if (area_wanted <= 0.0 || all.empty()) return;
 
   std::sort(all.begin(), all.end(), [](const Candidate &a, const Candidate &b) {
-    return a.x < b.x || (a.x == b.x && a.tag < b.tag);
+    if (a.z != b.z) return a.z < b.z;
+    if (a.x != b.x) return a.x < b.x;
+    return a.tag < b.tag;
   });
   // take particles while the next one brings the removed area nearer the
   // target than leaving it: the running error stays within half a particle

@@ -9,6 +9,8 @@
               bookkeeping on both, displacement histories within 0.1 d50
   restart     stopping at 0.45 m with a restart file and resuming to 0.6 m
               gives the run that went straight through
+  pressure    chamber_delete's pressure mode holds more chamber pressure and
+              removes less than rate mode when asked for twice its pressure
 
   test_tunnel.py {invariants|ranks|restart} --np N --ground DIR
 """
@@ -110,6 +112,26 @@ def compare_statistics(a, b, what, d50):
               f"{rms:.3g}")
 
 
+def pressure():
+    """Pressure mode: asked to hold twice the chamber pressure that rate mode
+    gives, the servo removes less soil and the chamber holds more pressure."""
+    rate_run, _ = drive()
+    r = [x for x in history(rate_run) if x["face_proto"] > 0.45]
+    p_rate = sum(x["chamber_pressure"] for x in r) / len(r)
+    check(p_rate > 0, "mean chamber pressure in rate mode [Pa]", "> 0", f"{p_rate:.4g}")
+    servo, _ = drive(excavation="pressure", chamber_pressure=2 * p_rate, pressure_gain=2)
+    rows = history(servo)
+    bad = [x for x in rows if x["accounted"] != x["initial"]]
+    check(not bad, "rows where present + removed != initial (pressure mode)", 0, len(bad))
+    s_ = [x for x in rows if x["face_proto"] > 0.45]
+    p_servo = sum(x["chamber_pressure"] for x in s_) / len(s_)
+    check(p_servo > p_rate, "mean chamber pressure over the second half [Pa]: pressure mode against rate mode",
+          f"> {p_rate:.4g}", f"{p_servo:.4g}")
+    a_rate, a_servo = history(rate_run)[-1]["removed_area"], rows[-1]["removed_area"]
+    check(a_servo < a_rate, "area removed [m2]: pressure mode (target 2x) against rate mode", f"< {a_rate:.4g}",
+          f"{a_servo:.4g}")
+
+
 def ranks():
     one, _ = drive(np=1)
     two, _ = drive(np=2)
@@ -129,4 +151,4 @@ def restart():
 
 
 if __name__ == "__main__":
-    {"invariants": invariants, "ranks": ranks, "restart": restart}[MODE]()
+    {"invariants": invariants, "ranks": ranks, "restart": restart, "pressure": pressure}[MODE]()
