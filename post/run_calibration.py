@@ -1,0 +1,50 @@
+#!/usr/bin/env python3
+"""The calibration of the paper's section 2.1, one command: simple shear and
+slump tests for friction 0.5, 0.3, 0.1 and 0, then their plots (Fig. 1, 2).
+Finished runs are skipped.
+
+  run_calibration.py --exe build/liggghts-epb [--out runs/calibration] [--np 1]
+"""
+import argparse
+import pathlib
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from run_demo import PY, ROOT, liggghts  # noqa: E402
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--exe", required=True)
+    ap.add_argument("--out", type=pathlib.Path, default=ROOT / "runs/calibration")
+    ap.add_argument("--np", type=int, default=1)
+    ap.add_argument("--frictions", default="0.5,0.3,0.1,0")
+    ap.add_argument("--slump-width", type=float, default=0.08, help="[m] column width")
+    ap.add_argument("--slump-height", type=float, default=0.16, help="[m] column height")
+    a = ap.parse_args(argv)
+    out = a.out.resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    shear_runs, slump_runs = [], []
+    for mu in a.frictions.split(","):
+        for kind, deck, extra, runs in (
+                ("shear", "decks/shear/in.shear", {}, shear_runs),
+                ("slump", "decks/slump/in.slump", {"col_width": a.slump_width, "col_height": a.slump_height,
+                                                   "floor": 1.5}, slump_runs)):
+            run = out / f"{kind}_mu{mu}"
+            done = run / ("shear.csv" if kind == "shear" else "slump.dump")
+            if not done.exists():
+                run.mkdir(parents=True, exist_ok=True)
+                wall = liggghts(a.exe, ROOT / deck, run, dict(extra, out=run, mu_soil=mu, python=PY), np=a.np,
+                                log=f"log.{kind}")
+                print(f"calibration: {kind} mu {mu} took {wall:.0f} s", flush=True)
+            runs.append(run)
+    subprocess.run([PY, str(ROOT / "post/shear_results.py"), *map(str, shear_runs), "--out", str(out / "plots")],
+                   check=True)
+    subprocess.run([PY, str(ROOT / "post/slump_results.py"), *map(str, slump_runs), "--out", str(out / "plots")],
+                   check=True)
+
+
+if __name__ == "__main__":
+    main()
