@@ -83,6 +83,15 @@ inline Fix *other_fix(Error *error, Modify *modify, const Fix *fix, const char *
   return other;
 }
 
+// Stops when the fix `ref_id` that `fix` holds a pointer to (`held`) has been
+// deleted or redefined since: the pointer would dangle.
+inline void require_unchanged(Error *error, Modify *modify, const Fix *fix, const char *ref_id,
+                              const Fix *held) {
+  const int i = modify->find_fix(ref_id);
+  if (i < 0 || modify->fix[i] != held)
+    fail(error, fix, std::string("fix '") + ref_id + "' was deleted or replaced");
+}
+
 inline void unknown_keyword(Error *error, const Fix *fix, const char *text) {
   fail(error, fix, std::string("unknown keyword '") + text + "'");
 }

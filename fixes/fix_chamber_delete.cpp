@@ -127,10 +127,7 @@ FixChamberDelete::~FixChamberDelete() {
 int FixChamberDelete::setmask() { return PRE_EXCHANGE; }
 
 void FixChamberDelete::init() {
-  const int it = modify->find_fix(tunnel_id_);
-  if (it < 0 || modify->fix[it] != tunnel_)
-    epb_args::fail(error, this,
-                   std::string("fix tunnel_advance '") + tunnel_id_ + "' was deleted or replaced");
+  epb_args::require_unchanged(error, modify, this, tunnel_id_, tunnel_);
   if (pressure_id_ && modify->find_fix(pressure_id_) < 0)
     epb_args::fail(error, this, std::string("bulkhead mesh fix '") + pressure_id_ + "' was deleted");
   if (pressure_id_) pressure_fix_ = modify->fix[modify->find_fix(pressure_id_)];

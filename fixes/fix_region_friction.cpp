@@ -95,10 +95,7 @@ FixRegionFriction::~FixRegionFriction() { free(tunnel_id_); }
 int FixRegionFriction::setmask() { return PRE_EXCHANGE; }
 
 void FixRegionFriction::init() {
-  const int it = modify->find_fix(tunnel_id_);
-  if (it < 0 || modify->fix[it] != tunnel_)
-    epb_args::fail(error, this,
-                   std::string("fix tunnel_advance '") + tunnel_id_ + "' was deleted or replaced");
+  epb_args::require_unchanged(error, modify, this, tunnel_id_, tunnel_);
 }
 
 bool FixRegionFriction::in_zone(double x, double z) const {
