@@ -3,9 +3,13 @@
 slump tests for friction 0.5, 0.3, 0.1 and 0, then their plots (Fig. 1, 2).
 Finished runs are skipped.
 
-  run_calibration.py --exe build/liggghts-epb [--out runs/calibration] [--np 1]
+  run_calibration.py --exe build/liggghts-epb [--out runs/calibration] [--np 1] [--side-by-side 2]
+
+With --side-by-side K, K runs go at once (each on --np ranks), each writing its
+screen output to its own console.txt.
 """
 import argparse
+import concurrent.futures
 import pathlib
 import subprocess
 import sys
@@ -20,13 +24,16 @@ def main(argv=None):
     ap.add_argument("--exe", required=True, type=epb_post.executable)
     ap.add_argument("--out", type=pathlib.Path, default=ROOT / "runs/calibration")
     ap.add_argument("--np", type=int, default=1)
+    ap.add_argument("--side-by-side", type=int, default=1, help="runs at once (each on --np ranks)")
     ap.add_argument("--frictions", default="0.5,0.3,0.1,0")
     ap.add_argument("--slump-width", type=float, default=0.08, help="[m] column width")
     ap.add_argument("--slump-height", type=float, default=0.16, help="[m] column height")
     a = ap.parse_args(argv)
+    if a.np < 1 or a.side_by_side < 1:
+        ap.error(f"--np {a.np} --side-by-side {a.side_by_side}: both must be >= 1")
     out = a.out.resolve()
     out.mkdir(parents=True, exist_ok=True)
-    shear_runs, slump_runs = [], []
+    jobs, shear_runs, slump_runs = [], [], []
     for mu in a.frictions.split(","):
         for kind, deck, extra, runs in (
                 ("shear", "decks/shear/in.shear", {}, shear_runs),
@@ -35,11 +42,22 @@ def main(argv=None):
             run = out / f"{kind}_mu{mu}"
             done = run / ("shear.csv" if kind == "shear" else "slump.dump")
             if not done.exists():
-                run.mkdir(parents=True, exist_ok=True)
-                wall = liggghts(a.exe, ROOT / deck, run, dict(extra, out=run, mu_soil=mu, python=PY), np=a.np,
-                                log=f"log.{kind}")
-                print(f"calibration: {kind} mu {mu} took {wall:.0f} s", flush=True)
+                jobs.append((kind, mu, deck, dict(extra, out=run, mu_soil=mu, python=PY), run))
             runs.append(run)
+
+    def one(job):
+        kind, mu, deck, variables, run = job
+        run.mkdir(parents=True, exist_ok=True)
+        if a.side_by_side > 1:
+            # runs side by side: each one's screen output to its own file
+            with open(run / "console.txt", "a") as console:
+                wall = liggghts(a.exe, ROOT / deck, run, variables, np=a.np, log=f"log.{kind}", console=console)
+        else:
+            wall = liggghts(a.exe, ROOT / deck, run, variables, np=a.np, log=f"log.{kind}")
+        print(f"calibration: {kind} mu {mu} took {wall:.0f} s", flush=True)
+
+    with concurrent.futures.ThreadPoolExecutor(max_workers=a.side_by_side) as pool:
+        list(pool.map(one, jobs))
     subprocess.run([PY, str(ROOT / "post/shear_results.py"), *map(str, shear_runs), "--out", str(out / "plots")],
                    check=True)
     subprocess.run([PY, str(ROOT / "post/slump_results.py"), *map(str, slump_runs), "--out", str(out / "plots")],

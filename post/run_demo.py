@@ -106,7 +106,9 @@ def calibration(a, run_dir):
     if (out / "plots/shear.csv").exists() and (out / "plots/slump.csv").exists():
         print(f"epb demo: calibration done: {out}")
         return out
-    subprocess.run([PY, str(ROOT / "post/run_calibration.py"), "--exe", a.exe, "--out", str(out)], check=True)
+    # small runs: one rank each, as many at once as the study has cores
+    subprocess.run([PY, str(ROOT / "post/run_calibration.py"), "--exe", a.exe, "--out", str(out),
+                    "--side-by-side", str(a.np * a.side_by_side)], check=True)
     return out
 
 
@@ -159,7 +161,7 @@ def main(argv=None):
                           zip(a.cases.split(","), runs) if (r / "wall_time.txt").exists())
         mid = min(a.milestones, key=lambda m: abs(m - 1.4))
         subprocess.run([PY, str(ROOT / "post/study_report.py"), str(run_dir), "--out", str(run_dir / "report"),
-                        "--milestone", f"{mid:g}", "--wall-times", f"tunnel cases on {a.np} ranks: {walls}"
+                        "--milestone", f"{mid:g}", "--wall-times", f"tunnel cases on {a.np} ranks, {a.side_by_side} at once: {walls}"
                         + "".join(f"; -var {k} {v}" for k, v in a.tunnel_var.items())],
                        check=True)
     print(f"epb demo: finished in {time.time() - t0:.0f} s; plots in {run_dir / 'plots'}:")
