@@ -16,6 +16,14 @@ dt_frac x sqrt(m_min / kn) of 6 mm discs (2600 kg/m3, unit thickness,
 kn 1.5e8 N/m).  Beyond 2 ranks nothing was measured here: the N-core line
 assumes the 2-rank efficiency holds (stated in the table), an upper bound on
 speed for a 2D slab whose ranks exchange one boundary each.
+
+--ground-log LOG (the log.ground of a small or tiny ground, with --ground-scene)
+adds the paper-scale ground: its particle-steps scaled by (size_scale /
+lambda)^3 (particles by (size_scale / lambda)^2; steps by size_scale / lambda:
+the time step grows with the disc size, and the simulated time of falling,
+settling and plate travel shrinks with lambda under N g), run at that log's
+own rate per rank.  The lambda scaling of the simulated time is assumed, not
+measured.
 """
 import argparse
 import csv
@@ -62,6 +70,30 @@ def efficiency_from_ranks(ranks_csv):
     return wall[1] / wall[2] / 2
 
 
+def scene_values(scene):
+    """lambda and size_scale of a scene (decks/common/scene_<scene>.in)."""
+    text = (ROOT / f"decks/common/scene_{scene}.in").read_text()
+    vals = dict(re.findall(r"^variable\s+(lambda|size_scale)\s+index\s+(\S+)", text, re.M))
+    return float(vals["lambda"]), float(vals["size_scale"])
+
+
+def ground_projection(log, scene, eff, cores):
+    """Rows (cores, hours) for the paper-scale ground, from a smaller scene's ground log."""
+    if not log.is_file():
+        sys.exit(f"project_paper.py: --ground-log {log}: no such file")
+    text = log.read_text()
+    loops = LOOP.findall(text)
+    if not loops:
+        sys.exit(f"project_paper.py: --ground-log {log}: no loop times (a finished decks/ground/in.ground log?)")
+    work = sum(int(steps) * int(atoms) for _, _, steps, atoms in loops)
+    per_rank = rate_per_rank([log])
+    lam, size = scene_values(scene)
+    factor = (size / lam) ** 3
+    print(f"ground ({scene}, {log}): {work:.3g} particle-steps at {per_rank / 1e6:.2f} M/s per rank; "
+          f"paper scale x (size_scale {size:g} / lambda {lam:g})^3 = x{factor:.0f}")
+    return [(c, work * factor / (per_rank * c * (1.0 if c == 1 else eff)) / 3600) for c in cores]
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--ladders", type=pathlib.Path, required=True, help="--out folder of the tunnel ladders")
@@ -71,6 +103,8 @@ def main(argv=None):
     ap.add_argument("--settings", nargs="+", required=True, help="NAME:dt_frac=X,rate=Y (rate x 0.1 m/s)")
     ap.add_argument("--cores", default="2,16")
     ap.add_argument("--out", type=pathlib.Path, default=None, help="CSV (default: beside --ranks / --peers)")
+    ap.add_argument("--ground-log", type=pathlib.Path, help="log.ground of a smaller scene's ground")
+    ap.add_argument("--ground-scene", default="small", choices=["small", "tiny"], help="the scene of --ground-log")
     a = ap.parse_args(argv)
     logs = sorted(a.ladders.glob("tunnel_*_seed1/log.lammps"))
     logs = [f for f in logs if "ranks_2" not in str(f) and "rho_" not in str(f) and "kn_" not in str(f)]
@@ -105,6 +139,11 @@ def main(argv=None):
     for r in rows:
         print(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[5]} | {r[6]} ({r[9]}) | {r[7]} | {r[8]} |")
     print(f"wrote {out}")
+    if a.ground_log:
+        ground_rows = ground_projection(a.ground_log, a.ground_scene, eff, map(int, a.cores.split(",")))
+        print("| paper-scale ground | cores | hours |\n|---|---|---|")
+        for cores, hours in ground_rows:
+            print(f"| {a.ground_scene} ground's log scaled | {cores} | {hours:.1f} |")
 
 
 if __name__ == "__main__":
