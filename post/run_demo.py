@@ -14,7 +14,7 @@ progress (face position, percent, ETA) from fix tunnel_advance.
 
 --tunnel-var NAME=VALUE (repeatable) passes a variable to every tunnel case
 (decks/tunnel/in.tunnel and decks/common/material.in list them); the report
-names the variables it was run with.  Each case keeps them in its
+names the variables it was run with (read from each case's tunnel_vars.txt).  Each case keeps them in its
 tunnel_vars.txt and refuses to be reused or resumed with others: give a
 study with other variables its own --runs folder.
 """
@@ -161,8 +161,8 @@ def main(argv=None):
                           zip(a.cases.split(","), runs) if (r / "wall_time.txt").exists())
         mid = min(a.milestones, key=lambda m: abs(m - 1.4))
         subprocess.run([PY, str(ROOT / "post/study_report.py"), str(run_dir), "--out", str(run_dir / "report"),
-                        "--milestone", f"{mid:g}", "--wall-times", f"tunnel cases on {a.np} ranks, {a.side_by_side} at once: {walls}"
-                        + "".join(f"; -var {k} {v}" for k, v in a.tunnel_var.items())],
+                        "--milestone", f"{mid:g}",
+                        "--wall-times", f"tunnel cases on {a.np} ranks, {a.side_by_side} at once: {walls}"],
                        check=True)
     print(f"epb demo: finished in {time.time() - t0:.0f} s; plots in {run_dir / 'plots'}:")
     for f in sorted((run_dir / "plots").glob("*.png")):

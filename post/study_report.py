@@ -38,6 +38,22 @@ def cases(study):
     return dict(sorted(out.items(), reverse=True))
 
 
+def deck_variables(runs):
+    """The --tunnel-var values the cases ran with, as report text (post/run_demo.py
+    writes each case's tunnel_vars.txt).  Cases that ran with different physics
+    are not one study: refused."""
+    recorded = {f: " ".join((r / "tunnel_vars.txt").read_text().split())
+                for f, r in runs.items() if (r / "tunnel_vars.txt").exists()}
+    if len(set(recorded.values())) > 1:
+        sys.exit("study_report.py: the cases ran with different deck variables ("
+                 + "; ".join(f"mu {f:g}: '{v or 'none'}'" for f, v in recorded.items()) + "): report them apart")
+    missing = [f"{f:g}" for f in runs if f not in recorded]
+    if not recorded:
+        return "not recorded (cases run before post/run_demo.py kept tunnel_vars.txt)"
+    text = next(iter(recorded.values())) or "none"
+    return text + (f" (not recorded for mu {', '.join(missing)})" if missing else "")
+
+
 def nearest_milestone(run, want):
     ms = tunnel_results.milestones(run)
     if not ms:
@@ -361,6 +377,7 @@ def main(argv=None):
     runs = cases(a.study)
     if not runs:
         sys.exit(f"study_report.py: no finished tunnel_mu<friction> runs in {a.study}")
+    variables = deck_variables(runs)
     at = {f: Case(r, a.milestone) for f, r in runs.items()}
     by_ms = {}
     for f, r in runs.items():
@@ -384,6 +401,7 @@ def main(argv=None):
           f"= {sc['diameter'] / sc['d50']:.1f} d50.  Figures at advance {a.milestone:g} m unless noted.",
           "", f"{held} of {measured} measured conclusions hold at this scene size "
           f"({len(rows) - measured} not measurable from the runs present).", ""]
+    md += [f"Deck variables beside the defaults (every case): {variables}.", ""]
     if a.wall_times:
         md += [f"Wall times: {a.wall_times}", ""]
     md += ["| id | conclusion (paper) | quantity | " + " | ".join(f"mu {f:g}" for f in FRICTIONS) + " | verdict | note |",

@@ -5,7 +5,9 @@ with milestones 0.4 and 0.5, then post/study_report.py.  Checks that the
 report lists every conclusion, that each measured row carries a finite value
 for every case (or every milestone), that each verdict is one of holds /
 does not hold / not measured, a "not measured" row says why, and that the
-figures it names exist.
+figures it names exist.  Then a case recorded as run with other deck
+variables (post/run_demo.py's tunnel_vars.txt) must make the report refuse
+the mix in one line.
 
   test_report.py --np N --ground DIR
 """
@@ -62,6 +64,15 @@ def main():
     missing = [f for f in figures if not (rep / f).exists()]
     check(len(figures) >= 10 and not missing, "figures named in report.md that exist", ">= 10, none missing",
           f"{len(figures)} named, missing {missing}")
+    # cases that ran with different physics are not one study
+    (study / "tunnel_mu0.5" / "tunnel_vars.txt").write_text("machine_friction_factor=0\n")
+    (study / "tunnel_mu0" / "tunnel_vars.txt").write_text("machine_friction_factor=1\n")
+    p = subprocess.run([sys.executable, str(POST / "study_report.py"), str(study), "--milestone", "0.5",
+                        "--out", str(study / "report_mixed")], capture_output=True, text=True)
+    lines = p.stderr.strip().splitlines()
+    check(p.returncode != 0 and len(lines) == 1 and "different deck variables" in p.stderr,
+          "report of cases with different deck variables", "refused in one line",
+          f"exit {p.returncode}, stderr {p.stderr.strip()[-200:]!r}")
 
 
 def _finite(text):
