@@ -271,9 +271,9 @@ def main(argv=None):
     ap.add_argument("--out", type=pathlib.Path, default=ROOT / "runs/bench")
     a = ap.parse_args(argv)
     try:
-        a.set = dict(kv.split("=", 1) for kv in a.set.split(",")) if a.set else {}
-    except ValueError:
-        sys.exit(f"error_vs_time.py: --set '{a.set}' is not NAME=VALUE,NAME=VALUE")
+        a.set = epb_post.deck_variables(a.set.split(",")) if a.set else {}
+    except ValueError as e:
+        sys.exit(f"error_vs_time.py: --set {e}")
     if a.lever not in APPLIES[a.scene]:
         sys.exit(f"error_vs_time.py: --lever {a.lever} does not apply to --scene {a.scene} "
                  f"(its levers: {', '.join(sorted(APPLIES[a.scene]))})")

@@ -19,6 +19,20 @@ def mpi_prefix(np_):
     return ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(np_)]
 
 
+def deck_variables(pairs):
+    """{NAME: VALUE} from NAME=VALUE strings (deck variables passed on by the
+    drivers); a pair without a deck variable's name or a value raises
+    ValueError naming it."""
+    import re
+    out = {}
+    for kv in pairs:
+        name, eq, value = kv.partition("=")
+        if not (eq and value and re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name)):
+            raise ValueError(f"'{kv}' is not NAME=VALUE")
+        out[name] = value
+    return out
+
+
 def executable(path):
     """argparse type of --exe: an absolute path (the scripts run LIGGGHTS in
     other folders), a bare name looked up on PATH; a missing one is refused."""

@@ -132,9 +132,9 @@ def main(argv=None):
                     help="a deck variable for every tunnel case (repeatable), e.g. machine_friction_factor=0")
     a = ap.parse_args(argv)
     try:
-        a.tunnel_var = dict(kv.split("=", 1) for kv in a.tunnel_var)
-    except ValueError:
-        ap.error(f"--tunnel-var {a.tunnel_var}: each must be NAME=VALUE")
+        a.tunnel_var = epb_post.deck_variables(a.tunnel_var)
+    except ValueError as e:
+        ap.error(f"--tunnel-var {e}")
     reserved = {"scene", "ground", "out", "mu_cond", "milestones", "last_milestone", "resume", "restart_file"}
     if reserved & set(a.tunnel_var):
         ap.error(f"--tunnel-var {', '.join(sorted(reserved & set(a.tunnel_var)))}: set by run_demo.py itself "
