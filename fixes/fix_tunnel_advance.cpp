@@ -8,6 +8,11 @@
 // elapsed time truncated to an integer after read_restart (LIGGGHTS 3.8).
 // The meshes restore their node positions from a restart file themselves;
 // this fix restores the face position and the placement bookkeeping.
+//
+// The mesh named by `lining ID still` translates with the machine but keeps
+// node velocity zero: a plate of constant section sliding in its own
+// plane is, to the soil, the same surface as one at rest, so its contacts
+// feel a lining that stays where it was built, as a segmental lining does.
 
 #include "fix_tunnel_advance.h"
 
@@ -59,6 +64,13 @@ FixTunnelAdvance::FixTunnelAdvance(LAMMPS *lmp, int narg, char **arg)
       iarg += 2 + n;
       continue;
     }
+    if (strcmp(key, "lining") == 0) {
+      lining_id_ = value_of(error, this, narg, arg, iarg + 1, key);
+      static const char *const motions[] = {"moving", "still", nullptr};
+      lining_still_ = choice(error, this, key, value_of(error, this, narg, arg, iarg + 2, key), motions) == 1;
+      iarg += 3;
+      continue;
+    }
     const char *val = value_of(error, this, narg, arg, iarg + 1, key);
     if (strcmp(key, "diameter") == 0)
       diameter_ = number(error, this, key, val, POSITIVE);
@@ -99,6 +111,14 @@ FixTunnelAdvance::FixTunnelAdvance(LAMMPS *lmp, int narg, char **arg)
     for (size_t b = a + 1; b < mesh_ids_.size(); b++)
       if (strcmp(mesh_ids_[a], mesh_ids_[b]) == 0)
         fail(error, this, std::string("'meshes' lists '") + mesh_ids_[a] + "' twice");
+  still_.assign(mesh_ids_.size(), false);
+  if (!lining_id_.empty()) {
+    size_t k = 0;
+    while (k < mesh_ids_.size() && lining_id_ != mesh_ids_[k]) k++;
+    if (k == mesh_ids_.size())
+      fail(error, this, "'lining' names '" + lining_id_ + "', which is not one of the 'meshes'");
+    still_[k] = lining_still_;
+  }
   face_ = face_start_;
 
   restart_global = 1;
@@ -243,7 +263,9 @@ void FixTunnelAdvance::report_progress() {
 
 void FixTunnelAdvance::move_meshes(double dx, double vx) {
   const double d[3] = {dx, 0.0, 0.0};
-  for (FixMesh *m : meshes_) {
+  for (size_t k = 0; k < meshes_.size(); k++) {
+    FixMesh *m = meshes_[k];
+    const double v_wall = still_[k] ? 0.0 : vx;
     if (dx != 0.0) m->mesh()->move(d);
     MultiVectorContainer<double, 3, 3> *v =
         m->mesh()->prop().getElementProperty<MultiVectorContainer<double, 3, 3> >("v");
@@ -251,9 +273,9 @@ void FixTunnelAdvance::move_meshes(double dx, double vx) {
     double ***vn = v->begin();
     const int n = v->size();
     for (int e = 0; e < n; e++)
-      for (int k = 0; k < 3; k++) {
-        vn[e][k][0] = vx;
-        vn[e][k][1] = vn[e][k][2] = 0.0;
+      for (int j = 0; j < 3; j++) {
+        vn[e][j][0] = v_wall;
+        vn[e][j][1] = vn[e][j][2] = 0.0;
       }
   }
 }

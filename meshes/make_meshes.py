@@ -95,12 +95,29 @@ def machine_segments(a):
         sys.exit(f"make_meshes.py machine: --opening-ratio must be in (0, 1), got {a.opening_ratio}")
     # The plates reach back to x = -travel so that, advanced by
     # `travel`, they still line the tunnel from the left boundary (x = 0).
-    x_tail = -abs(a.travel)
-    shield = [((x_tail, zc + r), (xf, zc + r)), ((x_tail, zc - r), (xf, zc - r))]
+    x_end = -abs(a.travel)
     cutter = [((xf, zc + lo), (xf, zc + hi))
               for lo, hi in cutterhead_solids(a.diameter, a.opening_ratio, a.openings)]
     bulkhead = [((xb, zc - r), (xb, zc + r))]
-    return {"shield": shield, "cutterhead": cutter, "bulkhead": bulkhead}
+    if not a.shield_length:
+        # one pair of plates, shield and lining alike
+        shield = [((x_end, zc + r), (xf, zc + r)), ((x_end, zc - r), (xf, zc - r))]
+        return {"shield": shield, "cutterhead": cutter, "bulkhead": bulkhead}
+    # shield plates over the machine, lining plates behind its tail (a
+    # separate mesh, so that fix tunnel_advance can keep it still)
+    x_tail = xf - a.shield_length
+    if a.shield_length < a.chamber_length or x_tail <= x_end:
+        sys.exit(f"make_meshes.py machine: --shield-length {a.shield_length} must cover the chamber "
+                 f"({a.chamber_length}) and end before the lining's end at x {x_end:g}")
+    shield = [((x_tail, zc + r), (xf, zc + r)), ((x_tail, zc - r), (xf, zc - r))]
+    # the lining sits --lining-inset inside the shield's radius: two coplanar
+    # meshes meeting edge to edge would both push a disc on the seam (wall/gran
+    # merges contacts within a mesh, not across meshes); an inset far larger
+    # than a contact's overlap, far smaller than a disc, leaves the seam to
+    # the shield's edge alone
+    ri = r - a.lining_inset
+    lining = [((x_end, zc + ri), (x_tail, zc + ri)), ((x_end, zc - ri), (x_tail, zc - ri))]
+    return {"shield": shield, "lining": lining, "cutterhead": cutter, "bulkhead": bulkhead}
 
 
 def main(argv=None):
@@ -124,6 +141,10 @@ def main(argv=None):
     m.add_argument("--embed", type=float, default=0.3, help="[m] initial cutterhead position")
     m.add_argument("--chamber-length", type=float, default=0.1, help="[m]")
     m.add_argument("--travel", type=float, default=3.1, help="[m] how far the machine may advance (the plates reach back to x = -travel)")
+    m.add_argument("--shield-length", type=float, default=0.0,
+                   help="[m] shield plates from the face back; behind them lining.stl (0: one pair of plates)")
+    m.add_argument("--lining-inset", type=float, default=0.0,
+                   help="[m] lining radius below the shield's (with --shield-length)")
     m.add_argument("--opening-ratio", type=float, default=0.53)
     m.add_argument("--openings", type=int, default=3, help="number of slots in the cutterhead")
     a = ap.parse_args(argv)

@@ -24,7 +24,10 @@ def main():
         out = workdir(f"meshes_{scene}")
         subprocess.run([sys.executable, str(MESHES / "make_meshes.py"), "machine", "--out", str(out)] + params,
                        check=True, capture_output=True)
-        for name in ("shield.stl", "cutterhead.stl", "bulkhead.stl"):
+        written = sorted(f.name for f in out.glob("*.stl"))
+        committed = sorted(f.name for f in (MESHES / scene).glob("*.stl"))
+        check(written == committed, f"meshes/{scene}: the files the script writes", committed, written)
+        for name in written:
             same = filecmp.cmp(out / name, MESHES / scene / name, shallow=False)
             check(same, f"meshes/{scene}/{name} equals the regenerated file", True, same)
         d = float(params[params.index("--diameter") + 1])

@@ -14,8 +14,10 @@
               removes more and holds a lower chamber pressure
   extend      a case finished at 0.45 m and driven on to 0.6 m keeps its
               tunnel lined back to the launch (no soil inside the lining)
+  lining      with machine friction, a moving lining drags the soil over it
+              forward; a still one (lining still) leaves that soil behind
 
-  test_tunnel.py {invariants|ranks|restart|pressure|extend} --np N --ground DIR
+  test_tunnel.py {invariants|ranks|restart|pressure|extend|lining} --np N --ground DIR
 """
 import math
 import pathlib
@@ -199,5 +201,33 @@ def extend():
           rows[-1]["accounted"])
 
 
+def lining():
+    """The lining behind the shield's tail, with the machine's friction (the
+    default machine_friction_factor 1): moving, it carries the soil resting
+    on it forward; still (fix tunnel_advance keeps its node velocity zero),
+    that soil stays.  Measured: the discs within a quarter d50 of the
+    lining's crown and invert at face 0.5 m, their mean x displacement while
+    the face goes on to 0.6 m, over that advance.  (A snapshot of their
+    velocity is too noisy; their displacement since the start mixes in the
+    time they rode on the shield before its tail passed them.)"""
+    carried = {}
+    for motion in ("moving", "still"):
+        out, _ = drive(lining=motion, shield_length=0.3, mu_cond=0.5, milestones=[0.5, 0.6], last_milestone=0.6)
+        s = scene(out)
+        p, q = (epb_post.read_dump(out / f"field_{m}.dump") for m in ("0.5", "0.6"))
+        tail = (0.5 - 0.3) * s["lambda"]
+        gap = abs(p["z"] - s["axis_z"]) - p["radius"] - s["diameter"] / 2
+        on = (p["x"] > 0.0) & (p["x"] < tail) & (abs(gap) < 0.25 * s["d50"])
+        x_later = dict(zip(q["id"], q["x"]))
+        dx = [x_later[i] - x for i, x in zip(p["id"][on], p["x"][on]) if i in x_later]
+        check(len(dx) >= 3, f"discs on the {motion} lining at face 0.5 m (still present at 0.6 m)", ">= 3", len(dx))
+        carried[motion] = sum(dx) / len(dx) / (0.1 * s["lambda"])
+        print(f"lining {motion}: {len(dx)} discs on it, their x displacement over the advance {carried[motion]:.3f}")
+    check(carried["moving"] > 0.1, "x displacement of the soil on a moving lining / advance", "> 0.1 (carried)",
+          f"{carried['moving']:.3f}")
+    check(abs(carried["still"]) < 0.25 * carried["moving"], "the same on a still lining",
+          f"|.| < a quarter of the moving lining's ({0.25 * carried['moving']:.3f})", f"{carried['still']:.3f}")
+
 if __name__ == "__main__":
-    {"invariants": invariants, "ranks": ranks, "restart": restart, "pressure": pressure, "extend": extend}[MODE]()
+    {"invariants": invariants, "ranks": ranks, "restart": restart, "pressure": pressure, "extend": extend,
+     "lining": lining}[MODE]()
