@@ -50,8 +50,8 @@ def ground(a, run_dir):
         print(f"epb demo: ground exists: {out}/ground.restart (delete it to regenerate)")
         return out
     wall = liggghts(a.exe, ROOT / "decks/ground/in.ground", run_dir,
-                    {"scene": a.scene, "out": out, "layers": a.layers, "python": PY}, np=a.np,
-                    log="log.ground")
+                    {"scene": a.scene, "out": out, "layers": a.layers, "python": PY},
+                    np=a.np * a.side_by_side, log="log.ground")  # one job: all the cores the cases share
     print(f"epb demo: ground took {wall:.0f} s")
     return out
 
