@@ -41,8 +41,8 @@ PAPER = {"particles": 150000, "travel": 3.4 - 0.3, "speed": 0.1, "dmin": 0.006, 
          "cases": 4}
 
 
-def rate_per_rank(log_files):
-    """Particle-steps per second per rank over the timed runs of the given logs."""
+def loop_work(log_files):
+    """(particle-steps, seconds x ranks) over the timed runs of the given logs."""
     work, time_ranks = 0.0, 0.0
     for f in log_files:
         for loop, procs, steps, atoms in LOOP.findall(f.read_text()):
@@ -50,6 +50,12 @@ def rate_per_rank(log_files):
             time_ranks += float(loop) * int(procs)
     if not time_ranks:
         sys.exit(f"project_paper.py: no loop times in {', '.join(map(str, log_files))}")
+    return work, time_ranks
+
+
+def rate_per_rank(log_files):
+    """Particle-steps per second per rank over the timed runs of the given logs."""
+    work, time_ranks = loop_work(log_files)
     return work / time_ranks
 
 
@@ -81,12 +87,8 @@ def ground_projection(log, scene, eff, cores):
     """Rows (cores, hours) for the paper-scale ground, from a smaller scene's ground log."""
     if not log.is_file():
         sys.exit(f"project_paper.py: --ground-log {log}: no such file")
-    text = log.read_text()
-    loops = LOOP.findall(text)
-    if not loops:
-        sys.exit(f"project_paper.py: --ground-log {log}: no loop times (a finished decks/ground/in.ground log?)")
-    work = sum(int(steps) * int(atoms) for _, _, steps, atoms in loops)
-    per_rank = rate_per_rank([log])
+    work, time_ranks = loop_work([log])
+    per_rank = work / time_ranks
     lam, size = scene_values(scene)
     factor = (size / lam) ** 3
     print(f"ground ({scene}, {log}): {work:.3g} particle-steps at {per_rank / 1e6:.2f} M/s per rank; "

@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <string>
 
 #include "atom.h"
 #include "comm.h"
@@ -53,6 +54,8 @@ FixTunnelAdvance::FixTunnelAdvance(LAMMPS *lmp, int narg, char **arg)
       wall_start_(0.0),
       face_at_setup_(0.0) {
   using namespace epb_args;
+  std::string lining_id;      // keyword lining: the lining's mesh, if named
+  bool lining_still = false;  // and whether it stays at rest
   for (int iarg = 3; iarg < narg;) {
     const char *key = arg[iarg];
     if (strcmp(key, "meshes") == 0) {
@@ -65,9 +68,9 @@ FixTunnelAdvance::FixTunnelAdvance(LAMMPS *lmp, int narg, char **arg)
       continue;
     }
     if (strcmp(key, "lining") == 0) {
-      lining_id_ = value_of(error, this, narg, arg, iarg + 1, key);
+      lining_id = value_of(error, this, narg, arg, iarg + 1, key);
       static const char *const motions[] = {"moving", "still", nullptr};
-      lining_still_ = choice(error, this, key, value_of(error, this, narg, arg, iarg + 2, key), motions) == 1;
+      lining_still = choice(error, this, key, value_of(error, this, narg, arg, iarg + 2, key), motions) == 1;
       iarg += 3;
       continue;
     }
@@ -111,13 +114,12 @@ FixTunnelAdvance::FixTunnelAdvance(LAMMPS *lmp, int narg, char **arg)
     for (size_t b = a + 1; b < mesh_ids_.size(); b++)
       if (strcmp(mesh_ids_[a], mesh_ids_[b]) == 0)
         fail(error, this, std::string("'meshes' lists '") + mesh_ids_[a] + "' twice");
-  still_.assign(mesh_ids_.size(), false);
-  if (!lining_id_.empty()) {
+  if (!lining_id.empty()) {
     size_t k = 0;
-    while (k < mesh_ids_.size() && lining_id_ != mesh_ids_[k]) k++;
+    while (k < mesh_ids_.size() && lining_id != mesh_ids_[k]) k++;
     if (k == mesh_ids_.size())
-      fail(error, this, "'lining' names '" + lining_id_ + "', which is not one of the 'meshes'");
-    still_[k] = lining_still_;
+      fail(error, this, "'lining' names '" + lining_id + "', which is not one of the 'meshes'");
+    if (lining_still) still_mesh_ = static_cast<int>(k);
   }
   face_ = face_start_;
 
@@ -265,7 +267,7 @@ void FixTunnelAdvance::move_meshes(double dx, double vx) {
   const double d[3] = {dx, 0.0, 0.0};
   for (size_t k = 0; k < meshes_.size(); k++) {
     FixMesh *m = meshes_[k];
-    const double v_wall = still_[k] ? 0.0 : vx;
+    const double v_wall = static_cast<int>(k) == still_mesh_ ? 0.0 : vx;
     if (dx != 0.0) m->mesh()->move(d);
     MultiVectorContainer<double, 3, 3> *v =
         m->mesh()->prop().getElementProperty<MultiVectorContainer<double, 3, 3> >("v");

@@ -12,7 +12,6 @@ FixStyle(tunnel_advance,FixTunnelAdvance)
 #ifndef LMP_FIX_TUNNEL_ADVANCE_H
 #define LMP_FIX_TUNNEL_ADVANCE_H
 
-#include <string>
 #include <vector>
 
 #include "fix.h"
@@ -58,9 +57,7 @@ class FixTunnelAdvance : public Fix {
 
   std::vector<class FixMesh *> meshes_;
   std::vector<char *> mesh_ids_;
-  std::string lining_id_;      // the lining's mesh (keyword lining), if named
-  bool lining_still_ = false;  // lining translates at node velocity zero
-  std::vector<bool> still_;    // per entry of meshes_: node velocity zero
+  int still_mesh_ = -1;  // index in meshes_ of a lining kept at node velocity zero, -1 none
   double diameter_, axis_z_, chamber_length_;
   double face_start_;  // [m] face x when first placed
   double face_;        // [m] face x now

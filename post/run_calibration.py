@@ -48,12 +48,8 @@ def main(argv=None):
     def one(job):
         kind, mu, deck, variables, run = job
         run.mkdir(parents=True, exist_ok=True)
-        if a.side_by_side > 1:
-            # runs side by side: each one's screen output to its own file
-            with open(run / "console.txt", "a") as console:
-                wall = liggghts(a.exe, ROOT / deck, run, variables, np=a.np, log=f"log.{kind}", console=console)
-        else:
-            wall = liggghts(a.exe, ROOT / deck, run, variables, np=a.np, log=f"log.{kind}")
+        wall = liggghts(a.exe, ROOT / deck, run, variables, np=a.np, log=f"log.{kind}",
+                        console=run / "console.txt" if a.side_by_side > 1 else None)
         print(f"calibration: {kind} mu {mu} took {wall:.0f} s", flush=True)
 
     with concurrent.futures.ThreadPoolExecutor(max_workers=a.side_by_side) as pool:

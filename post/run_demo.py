@@ -32,13 +32,19 @@ import epb_post  # noqa: E402
 
 
 def liggghts(exe, deck, cwd, variables, np=1, log="log.lammps", console=None):
+    """Run a deck; with console (a path) its screen output is appended there,
+    as for runs side by side, whose lines would otherwise mix."""
     cmd = epb_post.mpi_prefix(np) + [exe, "-echo", "none", "-in", str(deck), "-log", log,
                                      "-var", "decks", str(ROOT / "decks")]
     for k, v in variables.items():
         cmd += ["-var", k] + ([str(x) for x in v] if isinstance(v, list) else [str(v)])
     print("epb demo:", " ".join(cmd), flush=True)
     t0 = time.time()
-    p = subprocess.run(cmd, cwd=cwd, stdout=console, stderr=subprocess.STDOUT if console else None)
+    if console:
+        with open(console, "a") as out:
+            p = subprocess.run(cmd, cwd=cwd, stdout=out, stderr=subprocess.STDOUT)
+    else:
+        p = subprocess.run(cmd, cwd=cwd)
     if p.returncode != 0:
         sys.exit(f"epb demo: {deck.name} failed (exit {p.returncode}); see {cwd / log}")
     return time.time() - t0
@@ -85,15 +91,11 @@ def tunnel(a, run_dir, ground_dir, mu):
         variables.update(resume=1, restart_file=restarts[-1], milestones=[f"{m:g}" for m in remaining])
         if (out / "wall_time.txt").exists():
             earlier = float((out / "wall_time.txt").read_text().split()[0])
-    if a.side_by_side > 1:
-        # cases side by side: each one's screen output (progress, ETA) goes to
-        # its own console.txt, so that the lines of different cases do not mix
-        print(f"epb demo: case mu_cond {mu:g} running; progress: tail -f {out / 'console.txt'}", flush=True)
-        with open(out / "console.txt", "a") as console:
-            wall = liggghts(a.exe, ROOT / "decks/tunnel/in.tunnel", out, variables, np=a.np, log="log.tunnel",
-                            console=console)
-    else:
-        wall = liggghts(a.exe, ROOT / "decks/tunnel/in.tunnel", out, variables, np=a.np, log="log.tunnel")
+    console = out / "console.txt" if a.side_by_side > 1 else None
+    if console:
+        print(f"epb demo: case mu_cond {mu:g} running; progress: tail -f {console}", flush=True)
+    wall = liggghts(a.exe, ROOT / "decks/tunnel/in.tunnel", out, variables, np=a.np, log="log.tunnel",
+                    console=console)
     print(f"epb demo: case mu_cond {mu:g} took {wall:.0f} s" + (f" ({earlier + wall:.0f} s in all)" if earlier else ""))
     # the case's wall time over all its runs (a resumed run adds to it)
     (out / "wall_time.txt").write_text(f"{earlier + wall:.0f}\n")

@@ -38,7 +38,7 @@ def cases(study):
     return dict(sorted(out.items(), reverse=True))
 
 
-def deck_variables(runs):
+def recorded_variables(runs):
     """The --tunnel-var values the cases ran with, as report text (post/run_demo.py
     writes each case's tunnel_vars.txt).  Cases that ran with different physics
     are not one study: refused."""
@@ -377,7 +377,7 @@ def main(argv=None):
     runs = cases(a.study)
     if not runs:
         sys.exit(f"study_report.py: no finished tunnel_mu<friction> runs in {a.study}")
-    variables = deck_variables(runs)
+    variables = recorded_variables(runs)
     at = {f: Case(r, a.milestone) for f, r in runs.items()}
     by_ms = {}
     for f, r in runs.items():
