@@ -38,8 +38,8 @@ set_tests_properties(help_lists_project_fixes PROPERTIES
 set(EPB_TEST_GROUND ${CMAKE_BINARY_DIR}/test_ground)
 epb_test(ground_tiny_np2 test_ground.py 2 900 --out ${EPB_TEST_GROUND})
 set_tests_properties(ground_tiny_np2 PROPERTIES FIXTURES_SETUP tiny_ground)
-foreach(mode_np invariants:1 invariants:2 ranks:1 restart:1 restart:2 pressure:1 pressure:2 extend:1
-                lining:1 lining:2)
+foreach(mode_np invariants:1 invariants:2 ranks:1 restart:1 restart:2 pressure:1 pressure:2
+                extend:1 extend:2 lining:1 lining:2)
   string(REPLACE ":" ";" parts ${mode_np})
   list(GET parts 0 mode)
   list(GET parts 1 np)
@@ -47,7 +47,7 @@ foreach(mode_np invariants:1 invariants:2 ranks:1 restart:1 restart:2 pressure:1
            COMMAND ${EPB_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_tunnel.py ${mode} --np ${np}
                    --ground ${EPB_TEST_GROUND})
   set_tests_properties(tunnel_${mode}_np${np} PROPERTIES ENVIRONMENT "${EPB_TEST_ENV}" TIMEOUT 900
-                       FIXTURES_REQUIRED tiny_ground)
+                       PROCESSORS ${np} FIXTURES_REQUIRED tiny_ground)
 endforeach()
 add_test(NAME stability_stiff_np1
          COMMAND ${EPB_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_stability.py stiff --np 1
@@ -72,4 +72,12 @@ set_tests_properties(sanitized_decks PROPERTIES TIMEOUT 1500 FIXTURES_REQUIRED t
 add_test(NAME study_report_np1
          COMMAND ${EPB_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_report.py --np 1 --ground ${EPB_TEST_GROUND})
 set_tests_properties(study_report_np1 PROPERTIES ENVIRONMENT "${EPB_TEST_ENV}" TIMEOUT 900
+                     FIXTURES_REQUIRED tiny_ground)
+
+# post/run_demo.py (./epb demo, ./epb study): two tiny cases side by side,
+# extended to a farther milestone (resumed), skipped when done, refused when
+# asked to resume under other deck variables.
+add_test(NAME run_demo_resume
+         COMMAND ${EPB_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_run_demo.py --np 1 --ground ${EPB_TEST_GROUND})
+set_tests_properties(run_demo_resume PROPERTIES ENVIRONMENT "${EPB_TEST_ENV}" TIMEOUT 900 PROCESSORS 2
                      FIXTURES_REQUIRED tiny_ground)

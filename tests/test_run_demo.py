@@ -1,0 +1,108 @@
+#!/usr/bin/env python3
+"""post/run_demo.py, the driver of `./epb demo` and `./epb study`, on the
+tiny ground (fixture of test_ground.py), two cases side by side:
+
+  1. a study to a face of 0.4 m: each case writes its progress (face,
+     percent, ETA) to its console.txt, its wall time, and the plots exist;
+  2. run again with a farther milestone (0.5 m): each finished case resumes
+     from its end restart, reaches 0.5 m exactly, its history goes on without
+     a gap or a step back, present + removed = initial at every row, and its
+     wall time adds to the first run's;
+  3. run again unchanged: nothing is rerun (every case reported done);
+  4. run with another --tunnel-var: refused in one line, the case untouched.
+
+  test_run_demo.py --np N --ground DIR
+"""
+import pathlib
+import subprocess
+import sys
+
+from epb_testlib import EXE, POST, check, history, main_np, workdir
+
+NP = main_np()
+GROUND = pathlib.Path(sys.argv[sys.argv.index("--ground") + 1]).resolve()
+CASES = ("0.5", "0")
+# the tiny scene's fast drive (as test_tunnel.py): lambda 1/8 of the prototype
+FAST = ["--tunnel-var", "speed=0.4", "--tunnel-var", "chamber_length=0.25"]
+
+
+def demo(runs, milestones, extra=(), expect_ok=True):
+    cmd = [sys.executable, str(POST / "run_demo.py"), "--exe", EXE, "--scene", "tiny", "--runs", str(runs),
+           "--cases", ",".join(CASES), "--milestones", milestones, "--np", str(NP), "--side-by-side", "2",
+           "--progress", "2000", *FAST, *extra]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=1200)
+    text = p.stdout + p.stderr
+    if expect_ok:
+        check(p.returncode == 0, f"run_demo.py --milestones {milestones} exit status", 0,
+              p.returncode if p.returncode == 0 else f"{p.returncode}: {text[-400:]}")
+    return p.returncode, text
+
+
+def case_dir(runs, mu):
+    return runs / "tiny" / f"tunnel_mu{mu}"
+
+
+def main():
+    runs = workdir("run_demo")
+    (runs / "tiny").mkdir()
+    # the fixture's ground serves: run_demo.py skips a ground that exists
+    (runs / "tiny" / "ground").symlink_to(GROUND)
+
+    _, text = demo(runs, "0.4")
+    check("ground exists" in text, "run_demo.py reuses the ground it finds", "'ground exists' in its output",
+          "found" if "ground exists" in text else text[-300:])
+    first_wall = {}
+    for mu in CASES:
+        out = case_dir(runs, mu)
+        console = (out / "console.txt").read_text()
+        progress = [ln for ln in console.splitlines() if ln.startswith("tunnel_advance") and "ETA" in ln]
+        check(len(progress) >= 2, f"progress lines (face, %, ETA) in case {mu}'s console.txt", ">= 2", len(progress))
+        first_wall[mu] = float((out / "wall_time.txt").read_text())
+        check(first_wall[mu] > 0, f"case {mu} wall time [s]", "> 0", first_wall[mu])
+    plots = runs / "tiny" / "plots"
+    for name in ("settlement_all.png", "points_vertical.png", "ground_profile.png"):
+        check((plots / name).exists(), f"plot {name}", "written", "yes" if (plots / name).exists() else "missing")
+
+    _, text = demo(runs, "0.4,0.5")
+    for mu in CASES:
+        out = case_dir(runs, mu)
+        check(f"case mu_cond {mu} resumes from {out}/tunnel_end.restart" in text,
+              f"case {mu} resumes from its end restart", "a 'resumes from .../tunnel_end.restart' line",
+              "found" if f"mu_cond {mu} resumes" in text else text[-300:])
+        rows = history(out)
+        faces = [r["face_proto"] for r in rows]
+        back = [(a, b) for a, b in zip(faces, faces[1:]) if b < a]
+        check(not back, f"case {mu}: face positions of the history never step back", "none", back[:3])
+        check(abs(faces[-1] - 0.5) <= 0.01, f"case {mu}: last history row's face [m, prototype]", "0.5 +/- 0.01",
+              f"{faces[-1]:.4f}")
+        # the history is written every N steps: no gap wider than two rows' advance
+        steps = sorted(b - a for a, b in zip(faces, faces[1:]))
+        widest, typical = steps[-1], steps[len(steps) // 2]
+        check(widest <= 2.5 * typical, f"case {mu}: widest gap between history rows [m]",
+              f"<= 2.5 x the median {typical:.4g}", f"{widest:.4g}")
+        bad = [r["face_proto"] for r in rows if r["accounted"] != r["initial"]]
+        check(not bad, f"case {mu}: present + removed = initial at every row", "every row",
+              f"fails at {bad[:3]}" if bad else "every row")
+        check((out / "field_0.5.dump").exists(), f"case {mu}: field dump at 0.5 m", "written", "see folder")
+        wall = float((out / "wall_time.txt").read_text())
+        check(wall > first_wall[mu], f"case {mu}: wall time after the resumed run [s]",
+              f"> the first run's {first_wall[mu]:.0f}", f"{wall:.0f}")
+        print(f"case {mu}: {len(rows)} history rows")
+
+    _, text = demo(runs, "0.4,0.5")
+    skipped = [mu for mu in CASES if f"case mu_cond {mu} done" in text]
+    reran = text.count("in.tunnel")
+    check(skipped == list(CASES) and reran == 0, "cases rerun when nothing is left to do",
+          "none (every case 'done', no in.tunnel run)", f"done: {skipped}, in.tunnel runs: {reran}")
+
+    before = (case_dir(runs, "0.5") / "history.csv").stat().st_mtime
+    rc, text = demo(runs, "0.4,0.6", extra=["--tunnel-var", "lining=moving"], expect_ok=False)
+    lines = [ln for ln in text.strip().splitlines() if ln.startswith("epb demo: case mu_cond") and "asked" in ln]
+    check(rc != 0 and len(lines) >= 1, "a case resumed with other --tunnel-var", "exit != 0 with one refusal line",
+          f"exit {rc}, {lines[:1] or text[-300:]}")
+    after = (case_dir(runs, "0.5") / "history.csv").stat().st_mtime
+    check(after == before, "the refused case's history", "untouched", "untouched" if after == before else "changed")
+
+
+if __name__ == "__main__":
+    main()
