@@ -76,6 +76,20 @@ def read_snapshot(lines, start):
     return out
 
 
+def read_contacts(path):
+    """The contacts of a `dump local` of `compute pair/gran/local pos force`
+    (decks/tunnel/in.tunnel: x1 z1 x2 z2 fx fz), as six numpy arrays."""
+    lines = pathlib.Path(path).read_text().splitlines()
+    if not lines or not lines[0].startswith("ITEM: TIMESTEP"):
+        raise ValueError(f"{path}: not a LIGGGHTS local dump (no 'ITEM: TIMESTEP')")
+    head = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ENTRIES"))
+    n = int(lines[3])
+    c = np.array([l.split() for l in lines[head + 1:head + 1 + n]], dtype=float).reshape(n, -1) if n else np.zeros((0, 6))
+    if c.shape[1] != 6:
+        raise ValueError(f"{path}: {c.shape[1]} columns per contact, expected 6 (x1 z1 x2 z2 fx fz)")
+    return tuple(c[:, k] for k in range(6))
+
+
 def area_below(zc, r, t):
     """Area of the discs (centres zc, radii r) lying below the line z = t."""
     h = np.clip(t - (zc - r), 0.0, 2.0 * r)
@@ -121,12 +135,21 @@ def write_csv(path, header, rows):
 
 
 def read_csv(path):
-    """A CSV written by a deck or a post tool, as {column: numpy array}."""
+    """A CSV written by a deck or a post tool, as {column: numpy array}: a
+    column of numbers as floats, any other (a case label) as strings."""
     with pathlib.Path(path).open() as f:
         rows = list(csv.reader(l for l in f if not l.startswith("#")))
     head = rows[0]
     body = [r for r in rows[1:] if r != head]  # a resumed run repeats the header
-    return {h: np.array([float(r[k]) for r in body]) for k, h in enumerate(head)}
+
+    def column(k):
+        cells = [r[k] for r in body]
+        try:
+            return np.array([float(c) for c in cells])
+        except ValueError:
+            return np.array(cells)
+
+    return {h: column(k) for k, h in enumerate(head)}
 
 
 def grading(r):

@@ -62,13 +62,6 @@ def nearest_milestone(run, want):
     return (m, f) if abs(m - want) < 1e-6 else (None, None)
 
 
-def read_contacts(path):
-    lines = path.read_text().splitlines()
-    head = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ENTRIES"))
-    n = int(lines[3])
-    return np.array([l.split() for l in lines[head + 1:head + 1 + n]], dtype=float).reshape(n, -1)
-
-
 def pure_rotation_rate(p, contacts):
     """Per-particle averaged pure rotation rate (doc/rotation_rate.md): for a
     contact of discs i, j the radius-weighted average of their spin rates,
@@ -181,9 +174,9 @@ class Case:
         path = self.run / f"contacts_{self.ms:g}.dump"
         if not path.exists():
             return float("nan")
-        c = read_contacts(path)
-        xm, zm = 0.5 * (c[:, 0] + c[:, 2]), 0.5 * (c[:, 1] + c[:, 3])
-        f = np.hypot(c[:, 4], c[:, 5])
+        x1, z1, x2, z2, fx, fz = epb_post.read_contacts(path)
+        xm, zm = 0.5 * (x1 + x2), 0.5 * (z1 + z2)
+        f = np.hypot(fx, fz)
         sel = (xm >= self.face) & (xm <= self.face + self.D) & (zm >= self.sc["axis_z"] - self.D / 2)
         return float(f[sel].mean()) if sel.any() else float("nan")
 
@@ -194,7 +187,7 @@ class Case:
         path = self.run / f"contacts_{self.ms:g}.dump"
         if not path.exists():
             return float("nan"), None
-        apr = pure_rotation_rate(self.p, read_contacts(path))
+        apr = pure_rotation_rate(self.p, zip(*epb_post.read_contacts(path)))
         p = self.p
         sel = np.hypot(p["x"] - self.face, p["z"] - self.sc["axis_z"]) < self.D
         sel &= np.isfinite(apr)

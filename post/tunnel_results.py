@@ -11,6 +11,8 @@ folder name ...mu<value> or --labels) it writes:
   points_vertical.png, points_horizontal.png, points.csv   A, B, C against advance (Fig. 5, 6, 8)
   field_<label>.png             vertical and horizontal displacement fields at --milestone (Fig. 7, 9)
   forces_<label>.png            contact force chains around the cutterhead (Fig. 10)
+  forces_<label>.vtp            every contact at --milestone as VTK lines, cell data force
+                                (ParaView / pyvista; model units, as the decks' particles_*.vtk)
 """
 import argparse
 import pathlib
@@ -21,6 +23,7 @@ import numpy as np
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import epb_post  # noqa: E402
+import epb_vtk  # noqa: E402
 
 
 def scene(run):
@@ -170,17 +173,16 @@ def fields(p, sc, ms, path, lab, plt):
 
 
 def forces(path, sc, ms, out, lab, plt):
-    """Contact force chains within 2 D of the cutter face, line width by force."""
+    """Contact force chains within 2 D of the cutter face, line width by
+    force; and every contact of the ground as VTK lines (same name, .vtp,
+    model units like the particles' VTK, so ParaView overlays the two)."""
     if not path.exists():
         return
-    lines = path.read_text().splitlines()
-    head = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ENTRIES"))
-    n = int(lines[3])
-    c = np.array([l.split() for l in lines[head + 1:head + 1 + n]], dtype=float).reshape(n, -1)
-    if len(c) == 0:
+    x1, z1, x2, z2, fx, fz = epb_post.read_contacts(path)
+    if len(x1) == 0:
         return
-    x1, z1, x2, z2 = c[:, 0], c[:, 1], c[:, 2], c[:, 3]
-    f = np.hypot(c[:, 4], c[:, 5])
+    epb_vtk.write_force_chains(out.with_suffix(".vtp"), x1, z1, x2, z2, fx, fz)
+    f = np.hypot(fx, fz)
     face, zc, D = ms * sc["lambda"], sc["axis_z"], sc["diameter"]
     sel = (np.abs(0.5 * (x1 + x2) - face) < 2 * D) & (np.abs(0.5 * (z1 + z2) - zc) < 2 * D)
     fig, axx = plt.subplots(figsize=(5, 5))

@@ -4,6 +4,7 @@ tiny ground (fixture of test_ground.py), two cases side by side:
 
   1. a study to a face of 0.4 m: each case writes its progress (face,
      percent, ETA) to its console.txt, its wall time, and the plots exist;
+     the force chains' VTK file (read by VTK) holds every contact;
   2. run again with a farther milestone (0.5 m): each finished case resumes
      from its end restart, reaches 0.5 m exactly, its history goes on without
      a gap or a step back, present + removed = initial at every row, and its
@@ -17,7 +18,12 @@ import pathlib
 import subprocess
 import sys
 
+import numpy as np
+
 from epb_testlib import EXE, POST, check, history, main_np, workdir
+
+import epb_post  # noqa: E402  (epb_testlib puts post/ on the path)
+import epb_vtk  # noqa: E402
 
 NP = main_np()
 GROUND = pathlib.Path(sys.argv[sys.argv.index("--ground") + 1]).resolve()
@@ -62,6 +68,15 @@ def main():
     plots = runs / "tiny" / "plots"
     for name in ("settlement_all.png", "points_vertical.png", "ground_profile.png"):
         check((plots / name).exists(), f"plot {name}", "written", "yes" if (plots / name).exists() else "missing")
+    # the force chains as VTK lines, read back by VTK: one cell per contact
+    # of the milestone's contacts dump, the same forces
+    chains = epb_vtk.read_vtk(plots / "forces_mu0.5.vtp")
+    x1, z1, x2, z2, fx, fz = epb_post.read_contacts(case_dir(runs, "0.5") / "contacts_0.4.dump")
+    check(chains["cells"] == len(x1), "force chain cells in forces_mu0.5.vtp", f"{len(x1)} (the contacts dump)",
+          chains["cells"])
+    f = np.hypot(fx, fz)
+    err = float(np.max(np.abs(np.sort(chains["cell_data"]["force"]) - np.sort(f)))) / float(f.max())
+    check(err <= 1e-12, "largest force difference, VTK against the dump / largest force", "<= 1e-12", f"{err:.2g}")
 
     _, text = demo(runs, "0.4,0.5")
     for mu in CASES:

@@ -4,7 +4,8 @@
   invariants  machine advances exactly the set distance; exact particle
               bookkeeping (present + removed = initial) at every history row;
               removed area within one particle of the imported area; no
-              particle centre inside the lining behind the bulkhead
+              particle centre inside the lining behind the bulkhead; the
+              particles' VTK file, read by VTK, equals the text dump
   ranks       1 and 2 ranks: particle counts within 3 at every row, exact
               bookkeeping on both, displacement histories within 0.1 d50
   restart     stopping at 0.45 m with a restart file and resuming to 0.6 m
@@ -24,10 +25,13 @@ import pathlib
 import shutil
 import sys
 
+import numpy as np
+
 from epb_testlib import DECKS, POST, check, history, main_np, run, thermo_blocks, workdir
 
 sys.path.insert(0, str(POST))
 import epb_post  # noqa: E402
+import epb_vtk  # noqa: E402
 
 NP = main_np()
 GROUND = pathlib.Path(sys.argv[sys.argv.index("--ground") + 1]).resolve()
@@ -80,6 +84,7 @@ def invariants():
     zone_x = p["x"][cond]
     outside = int(((zone_x < face - s["chamber"] - slack) | (zone_x > face + s["cap_depth"] + slack)).sum())
     check(outside == 0, "conditioned particles outside bulkhead..cap tip", 0, outside)
+    vtk_matches_dump(out, "0.6")
 
 
 def compare(a, b, what, tol):
@@ -168,12 +173,28 @@ def restart():
 
 
 def machine_points(path):
-    """The node coordinates of a LIGGGHTS mesh/vtk dump (legacy ASCII VTK)."""
-    words = pathlib.Path(path).read_text().split()
-    at = words.index("POINTS")
-    n = int(words[at + 1])
-    xyz = [float(w) for w in words[at + 3:at + 3 + 3 * n]]
-    return xyz[0::3], xyz[2::3]
+    """The node x and z of a LIGGGHTS mesh/vtk dump, read by VTK itself."""
+    pts = epb_vtk.read_vtk(path)["points"]
+    return pts[:, 0], pts[:, 2]
+
+
+def vtk_matches_dump(out, milestone):
+    """The particles' VTK file, read by VTK (as pyvista and ParaView read it),
+    holds the same discs, positions and displacements as the text dump."""
+    v = epb_vtk.read_vtk(out / f"vtk/particles_{milestone}.vtk")
+    p = epb_post.read_dump(out / f"field_{milestone}.dump")
+    check(len(v["points"]) == len(p["id"]), f"discs in particles_{milestone}.vtk (read by VTK)",
+          f"{len(p['id'])} as the dump", len(v["points"]))
+    order = np.argsort(v["point_data"]["id"])
+    check(np.array_equal(v["point_data"]["id"][order], p["id"]), "disc ids in the VTK file", "the dump's", "same"
+          if np.array_equal(v["point_data"]["id"][order], p["id"]) else "differ")
+    # the text dump prints 6 significant digits (0.5e-6 m at 1 m), the VTK
+    # file float32 (0.06e-6 m at 1 m): 5e-6 m leaves margin, far below a disc
+    worst = max(float(np.max(np.abs(v["points"][order, 0] - p["x"]))),
+                float(np.max(np.abs(v["points"][order, 2] - p["z"]))),
+                float(np.max(np.abs(v["point_data"]["ux"][order] - p["v_ux"]))),
+                float(np.max(np.abs(v["point_data"]["uz"][order] - p["v_uz"]))))
+    check(worst <= 5e-6, "largest |VTK - dump| over x, z, ux, uz [m]", "<= 5e-6 (print precision)", f"{worst:.2g}")
 
 
 def extend():
