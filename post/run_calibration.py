@@ -4,6 +4,8 @@ slump tests for friction 0.5, 0.3, 0.1 and 0, then their plots (Fig. 1, 2).
 Finished runs are skipped.
 
   run_calibration.py --exe build/liggghts-epb [--out runs/calibration] [--np 1] [--side-by-side 2]
+  run_calibration.py --exe build/liggghts-epb --out runs/slump_paper --tests slump \
+      --slump-width 0.2 --slump-height 0.4 --slump-floor 3.0 --side-by-side 2   # the paper-like column
 
 With --side-by-side K, K runs go at once (each on --np ranks), each writing its
 screen output to its own console.txt.
@@ -28,9 +30,14 @@ def main(argv=None):
     ap.add_argument("--frictions", default="0.5,0.3,0.1,0")
     ap.add_argument("--slump-width", type=float, default=0.08, help="[m] column width")
     ap.add_argument("--slump-height", type=float, default=0.16, help="[m] column height")
+    ap.add_argument("--slump-floor", type=float, default=1.5, help="[m] half length of the slump's floor")
+    ap.add_argument("--tests", default="shear,slump", help="which tests: shear, slump or both")
     a = ap.parse_args(argv)
     if a.np < 1 or a.side_by_side < 1:
         ap.error(f"--np {a.np} --side-by-side {a.side_by_side}: both must be >= 1")
+    tests = a.tests.split(",")
+    if not tests or set(tests) - {"shear", "slump"}:
+        ap.error(f"--tests {a.tests}: give shear, slump or shear,slump")
     out = a.out.resolve()
     out.mkdir(parents=True, exist_ok=True)
     jobs, shear_runs, slump_runs = [], [], []
@@ -38,7 +45,9 @@ def main(argv=None):
         for kind, deck, extra, runs in (
                 ("shear", "decks/shear/in.shear", {}, shear_runs),
                 ("slump", "decks/slump/in.slump", {"col_width": a.slump_width, "col_height": a.slump_height,
-                                                   "floor": 1.5}, slump_runs)):
+                                                   "floor": a.slump_floor}, slump_runs)):
+            if kind not in tests:
+                continue
             run = out / f"{kind}_mu{mu}"
             done = run / ("shear.csv" if kind == "shear" else "slump.dump")
             if not done.exists():
@@ -54,10 +63,10 @@ def main(argv=None):
 
     with concurrent.futures.ThreadPoolExecutor(max_workers=a.side_by_side) as pool:
         list(pool.map(one, jobs))
-    subprocess.run([PY, str(ROOT / "post/shear_results.py"), *map(str, shear_runs), "--out", str(out / "plots")],
-                   check=True)
-    subprocess.run([PY, str(ROOT / "post/slump_results.py"), *map(str, slump_runs), "--out", str(out / "plots")],
-                   check=True)
+    for kind, runs in (("shear", shear_runs), ("slump", slump_runs)):
+        if runs:
+            subprocess.run([PY, str(ROOT / f"post/{kind}_results.py"), *map(str, runs), "--out", str(out / "plots")],
+                           check=True)
 
 
 if __name__ == "__main__":
