@@ -3,7 +3,8 @@
 # and the paper-scale projection, in one go (issue 6):
 #   sh bench/fronts.sh [OUT]          (default runs/bench; about 2.5 h on 2 cores)
 # Needs build/liggghts-epb and the tiny test ground (ctest -R ground_tiny, or
-# ./epb test, writes build/test_ground).  Copy OUT/*.md,csv,png to
+# ./epb test, writes build/test_ground).  A lever without --values runs its
+# ladder in bench/error_vs_time.py (LADDERS).  Copy OUT/*.md,csv,png to
 # doc/results/bench/ to publish.  Two ladders run side by side, one rank each.
 set -e
 cd "$(dirname "$0")/.."
@@ -14,11 +15,11 @@ test -f build/test_ground/ground.restart || { echo "bench/fronts.sh: no build/te
 T="$PY bench/error_vs_time.py --scene tunnel --ground build/test_ground --seeds 1 --out $OUT"
 S="$PY bench/error_vs_time.py --scene slump --seeds 3 --out $OUT"
 (
-  $T --lever dt_frac --values 0.05,0.1,0.2,0.3
-  $T --lever rate --values 1,2,4,8
-  $T --lever rho --values 1,10,100
-  $T --lever kn --values 1,0.1,0.01
-  $T --lever skin --values 1,2,4
+  $T --lever dt_frac
+  $T --lever rate
+  $T --lever rho
+  $T --lever kn
+  $T --lever skin
   # the N g lever: one ground per particle size at the tiny model, then its drive
   $PY bench/error_vs_time.py --scene tunnel --lever size_scale --values 0.75,1,1.5 --milestone 0.9 \
       --seeds 1 --out $OUT
@@ -26,18 +27,18 @@ S="$PY bench/error_vs_time.py --scene slump --seeds 3 --out $OUT"
       --lever dt_frac --values 0.1,0.2,0.3 --out $OUT/ensemble
 ) > "$OUT.tunnel.log" 2>&1 &
 (
-  $S --lever dt_frac --values 0.05,0.1,0.2,0.3
-  $S --lever rate --values 1,2,4,8
-  $S --lever rho --values 1,10,100
-  $S --lever kn --values 1,0.1,0.01
+  $S --lever dt_frac
+  $S --lever rate
+  $S --lever rho
+  $S --lever kn
   $PY bench/error_vs_time.py --scene ground --lever size_scale --values 0.75,1,1.5 --seeds 2 --out $OUT
-  $PY bench/error_vs_time.py --scene shear --lever dt_frac --values 0.05,0.1,0.2,0.3 --seeds 3 --out $OUT
-  $PY bench/error_vs_time.py --scene shear --lever dt_frac --values 0.05,0.1,0.2,0.3 --seeds 5 \
+  $PY bench/error_vs_time.py --scene shear --lever dt_frac --seeds 3 --out $OUT
+  $PY bench/error_vs_time.py --scene shear --lever dt_frac --seeds 5 \
       --set width=0.3,height=0.1 --out $OUT
 ) > "$OUT.slump_shear.log" 2>&1 &
 wait
 # alone on the machine: rank scaling and the peers
-$T --lever ranks --values 1,2
+$T --lever ranks
 $PY bench/chamber_spread.py --ground build/test_ground --seeds 7 --out $OUT/chamber_spread --table $OUT/chamber_spread
 $PY bench/peers/peers.py --rounds 2 --prep-steps 50000 --out $OUT/peers
 $PY bench/project_paper.py --ladders $OUT --ranks $OUT/tunnel_ranks.csv \
