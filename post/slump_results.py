@@ -47,19 +47,28 @@ def main(argv=None):
     a.out.mkdir(parents=True, exist_ok=True)
     fig, axes = plt.subplots(len(a.runs) + 1, 1, figsize=(8, 1.8 * (len(a.runs) + 1)))
     rows = []
-    for k, run in enumerate(a.runs):
+    results = [summarize(run) for run in a.runs]
+    # the heaps at true aspect, over a window of 5 of the highest heap's
+    # heights either side of the centre: the whole floor (the paper-like
+    # column's is 6 m) would draw them as a line
+    top = max(s["height"] for s, *_ in results)
+    half = 5 * top
+    for k, (run, (s, xs, hs, p)) in enumerate(zip(a.runs, results)):
         m = re.search(r"mu([0-9.]+)$", run.name)
         mu = m.group(1) if m else run.name
-        s, xs, hs, p = summarize(run)
         rows.append((mu, f"{s['height']:.5f}", f"{s['height_d50']:.2f}", f"{s['runout']:.4f}", s["n"]))
         axes[0].plot(xs, hs, label=f"mu={mu}")
         ax = axes[k + 1]
         ax.scatter(p["x"], p["z"], s=1, c="tab:brown")
+        ax.set_xlim(-half, half)
+        ax.set_ylim(0, 1.1 * top)
         ax.set_aspect("equal")
-        ax.set_title(f"mu={mu}: slumped height {s['height'] * 1e3:.0f} mm ({s['height_d50']:.1f} d50)", fontsize=8)
+        ax.set_title(f"mu={mu}: slumped height {s['height'] * 1e3:.0f} mm ({s['height_d50']:.1f} d50), "
+                     f"|x| < {half:.2g} m shown", fontsize=8)
         print(f"mu {mu}: height {s['height']:.4f} m = {s['height_d50']:.2f} d50, run-out {s['runout']:.3f} m, "
               f"{s['n']} particles")
     axes[0].set_ylabel("surface [m]")
+    axes[0].set_xlabel("x [m] (whole floor)")
     axes[0].legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(a.out / "slump.png", dpi=120)
