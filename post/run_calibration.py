@@ -36,7 +36,7 @@ def main(argv=None):
     if a.np < 1 or a.side_by_side < 1:
         ap.error(f"--np {a.np} --side-by-side {a.side_by_side}: both must be >= 1")
     tests = a.tests.split(",")
-    if not tests or set(tests) - {"shear", "slump"}:
+    if set(tests) - {"shear", "slump"}:
         ap.error(f"--tests {a.tests}: give shear, slump or shear,slump")
     out = a.out.resolve()
     out.mkdir(parents=True, exist_ok=True)

@@ -186,8 +186,8 @@ def vtk_matches_dump(out, milestone):
     check(len(v["points"]) == len(p["id"]), f"discs in particles_{milestone}.vtk (read by VTK)",
           f"{len(p['id'])} as the dump", len(v["points"]))
     order = np.argsort(v["point_data"]["id"])
-    check(np.array_equal(v["point_data"]["id"][order], p["id"]), "disc ids in the VTK file", "the dump's", "same"
-          if np.array_equal(v["point_data"]["id"][order], p["id"]) else "differ")
+    same = np.array_equal(v["point_data"]["id"][order], p["id"])
+    check(same, "disc ids in the VTK file", "the dump's", "same" if same else "differ")
     # the text dump prints 6 significant digits (0.5e-6 m at 1 m), the VTK
     # file float32 (0.06e-6 m at 1 m): 5e-6 m leaves margin, far below a disc
     worst = max(float(np.max(np.abs(v["points"][order, 0] - p["x"]))),
