@@ -3,7 +3,7 @@
 // deck's name, the variable and the value (LIGGGHTS's own variable errors
 // name neither the deck nor the user's input).
 //
-//   fix ID all deck_check DECK NAME VALUE [gt|ge|lt|le LIMIT] ... [integer yes]
+//   fix ID all deck_check DECK NAME VALUE [gt|ge|lt|le LIMIT] ... [integer yes|no]
 
 #include "fix_deck_check.h"
 
@@ -33,14 +33,18 @@ FixDeckCheck::FixDeckCheck(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, a
   if (narg < 6 || (narg - 6) % 2 != 0)
     error->all(FLERR,
                "fix deck_check: usage: fix ID group deck_check DECK NAME VALUE [gt|ge|lt|le LIMIT] ... "
-               "[integer yes]");
+               "[integer yes|no]");
   const std::string where = std::string("deck ") + arg[3] + ": '" + arg[4] + "'";
   double value = 0.0;
   if (!parse(arg[5], value))
     error->all(FLERR, (where + " must be a finite number, got '" + arg[5] + "'").c_str());
   for (int i = 6; i < narg; i += 2) {
     if (strcmp(arg[i], "integer") == 0) {
-      if (value != std::floor(value))
+      const bool yes = strcmp(arg[i + 1], "yes") == 0;
+      if (!yes && strcmp(arg[i + 1], "no") != 0)
+        error->all(FLERR, (std::string("fix deck_check: 'integer' must be yes|no, got '") + arg[i + 1] + "'")
+                              .c_str());
+      if (yes && value != std::floor(value))
         error->all(FLERR, (where + " must be an integer, got '" + arg[5] + "'").c_str());
       continue;
     }

@@ -71,6 +71,15 @@ LINE_FAULTS = [
     ("timestep_guard", "fix bad all timestep_guard kmax 1e30 fmax 0.2", "timestep"),
 ]
 
+# fix deck_check lines run on their own: (line, the ERROR text expected, or
+# None for a run that must pass)
+DECK_CHECK_CASES = [
+    ("fix c all deck_check tunnel n 2.5 integer no", None),
+    ("fix c all deck_check tunnel n 2 ge 1 integer yes", None),
+    ("fix c all deck_check tunnel n 2.5 integer yes", "deck tunnel: 'n' must be an integer, got '2.5'"),
+    ("fix c all deck_check tunnel n 2 integer maybe", "fix deck_check: 'integer' must be yes|no, got 'maybe'"),
+]
+
 FAULTS = {
     "pos": [("-1", "must be > 0"), ("0", "must be > 0"), ("abc", "must be a finite number"),
             ("nan", "must be a finite number"), ("inf", "must be a finite number"),
@@ -133,6 +142,21 @@ def cases():
         yield style, line, want, FIXES[style][2]
 
 
+def deck_check_cases():
+    """Each fix deck_check line passes or stops with its one-line error;
+    returns the failures."""
+    failures = []
+    for line, want in DECK_CHECK_CASES:
+        rc, text = run(DECK, {"fixline": line}, np=NP, timeout=60, expect_ok=False)
+        errors = [l for l in text.splitlines() if l.startswith("ERROR")]
+        got = f"rc {rc}: " + (errors[0] if errors else "(no ERROR line)")
+        ok = (rc == 0 and not errors) if want is None else (rc != 0 and errors and errors[0].startswith("ERROR: " + want))
+        if not ok:
+            failures.append(f"[{line}] expected " + ("rc 0, no ERROR" if want is None else f"'ERROR: {want}'") +
+                            f", got {got}")
+    return failures
+
+
 def main():
     mesh = workdir("bad_fix_mesh")
     subprocess.run([sys.executable, str(MESHES / "make_meshes.py"), "machine", "--out", str(mesh), "--diameter", "0.1",
@@ -152,6 +176,8 @@ def main():
         if rc == 0 or not errors or not got.startswith(f"ERROR: {expected}") or "Segmentation" in text:
             failures.append(f"[{line}] expected rc != 0 and 'ERROR: {expected}', got rc {rc}: {got}")
     n_fix = n
+    failures += deck_check_cases()
+    n += len(DECK_CHECK_CASES)
     for deck, var, value in deck_cases():
         n += 1
         out = workdir("bad_deck")
