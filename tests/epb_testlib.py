@@ -40,15 +40,22 @@ def workdir(name):
 mpi_prefix = epb_post.mpi_prefix
 
 
-def run(deck, variables, np=1, cwd=None, timeout=900, expect_ok=True):
-    """Run liggghts-epb on deck with -var NAME VALUE pairs; returns (rc, text)."""
+def engine(deck, variables, np=1, cwd=None, timeout=900, stdbuf=True):
+    """Run liggghts-epb on deck with -var NAME VALUE pairs (the log in cwd,
+    log.lammps); returns the CompletedProcess.  stdbuf=False: the engine's
+    own buffering, as a user redirecting its output gets it."""
     cwd = pathlib.Path(cwd or workdir(pathlib.Path(deck).stem))
-    cmd = mpi_prefix(np) + ["stdbuf", "-o0", "-e0", EXE, "-echo", "none", "-in", str(deck),
-                            "-log", str(cwd / "log.lammps"), "-var", "decks", str(DECKS)]
+    cmd = mpi_prefix(np) + (["stdbuf", "-o0", "-e0"] if stdbuf else []) + [
+        EXE, "-echo", "none", "-in", str(deck), "-log", str(cwd / "log.lammps"), "-var", "decks", str(DECKS)]
     for k, v in variables.items():
         # an index variable with several values: one argument each
         cmd += ["-var", k] + ([str(x) for x in v] if isinstance(v, (list, tuple)) else [str(v)])
-    p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, errors="replace", timeout=timeout)
+    return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, errors="replace", timeout=timeout)
+
+
+def run(deck, variables, np=1, cwd=None, timeout=900, expect_ok=True):
+    """Run liggghts-epb on deck with -var NAME VALUE pairs; returns (rc, text)."""
+    p = engine(deck, variables, np=np, cwd=cwd, timeout=timeout)
     text = p.stdout + p.stderr
     if expect_ok and p.returncode != 0:
         tail = "\n".join(text.splitlines()[-15:])

@@ -8,7 +8,7 @@ kinds, so every keyword meets every fault of its kind."""
 import subprocess
 import sys
 
-from epb_testlib import MESHES, ROOT, check, main_np, run, workdir
+from epb_testlib import MESHES, ROOT, check, engine, main_np, run, workdir
 
 NP = main_np()
 DECK = ROOT / "tests/decks/bad_fix.in"
@@ -157,7 +157,37 @@ def deck_check_cases():
     return failures
 
 
+def last_line(text):
+    lines = [l for l in text.splitlines() if l.strip()]
+    return lines[-1] if lines else "(nothing)"
+
+
+def abort_output():
+    """error->one (MPI_Abort) with the output redirected, no stdbuf: the
+    ERROR line is the last line of stdout (stderr holds Open MPI's banner)
+    and of the log file, for an error on rank 0 and, on 2 ranks, on rank 1
+    (a per-rank dump file whose rank-1 name is a folder)."""
+    cases = [(ROOT / "decks/tunnel/in.tunnel", {"ground": "/nonexistent"}, "Cannot open restart file"),
+             (ROOT / "decks/tunnel/in.tunnel", {"scene": "nosuch"}, "Cannot open input script")]
+    if NP == 2:
+        d = workdir("abort_dump")
+        (d / "d1.txt").mkdir()
+        cases.append((DECK, {"fixline": f"dump d all custom 1 {d}/d%.txt id x"}, "ERROR on proc 1: Cannot open dump"))
+    for deck, variables, want in cases:
+        out = workdir("abort")
+        p = engine(deck, dict(variables, out=out), np=NP, cwd=out, timeout=60, stdbuf=False)
+        what = f"{deck.name} {variables} on {NP} rank(s), output to a pipe"
+        check(p.returncode != 0, f"exit status ({what})", "!= 0", p.returncode)
+        got = last_line(p.stdout)
+        check(got.startswith("ERROR") and want in got, f"last line of stdout ({what})", f"the ERROR line ({want})", got)
+        log = out / "log.lammps"
+        got_log = last_line(log.read_text(errors="replace")) if log.exists() else "(no log file)"
+        check(got_log == got, f"last line of the log file ({what})", got, got_log)
+
+
 def main():
+    if "abort" in sys.argv[1:]:
+        return abort_output()
     mesh = workdir("bad_fix_mesh")
     subprocess.run([sys.executable, str(MESHES / "make_meshes.py"), "machine", "--out", str(mesh), "--diameter", "0.1",
                     "--ground-height", "0.3", "--depth-ratio", "2", "--embed", "0.05", "--chamber-length", "0.02",
