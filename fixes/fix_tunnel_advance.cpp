@@ -148,13 +148,20 @@ void FixTunnelAdvance::post_create() {
 
 void FixTunnelAdvance::pre_delete(bool unfixflag) {
   if (!unfixflag) return;
-  for (FixMesh *m : meshes_) m->mesh()->unregisterMove(false, true, false);
+  // a mesh fix unfixed before this one is freed: only the ones still there
+  for (size_t k = 0; k < meshes_.size(); k++)
+    if (mesh_unchanged(k)) meshes_[k]->mesh()->unregisterMove(false, true, false);
+}
+
+bool FixTunnelAdvance::mesh_unchanged(size_t k) const {
+  const int i = modify->find_fix(mesh_ids_[k]);
+  return i >= 0 && modify->fix[i] == meshes_[k];
 }
 
 void FixTunnelAdvance::init() {
   // a mesh fix deleted and redefined since this fix was created
   for (size_t k = 0; k < mesh_ids_.size(); k++)
-    if (modify->find_fix(mesh_ids_[k]) < 0 || modify->fix[modify->find_fix(mesh_ids_[k])] != meshes_[k])
+    if (!mesh_unchanged(k))
       epb_args::fail(error, this, std::string("mesh fix '") + mesh_ids_[k] + "' was deleted or replaced");
   check_meshes_stay_in_box();
   if (modify->n_fixes_style("move/mesh") > 0 && comm->me == 0)

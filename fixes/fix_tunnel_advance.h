@@ -49,6 +49,7 @@ class FixTunnelAdvance : public Fix {
   bool in_chamber(double x, double z) const;
 
  private:
+  bool mesh_unchanged(size_t k) const;  // mesh fix k is still the one this fix was given
   double self_seconds_ = 0.0;  // [s] wall time in this fix's callbacks (last vector element)
   void move_meshes(double dx, double vx);
   void clear_machine_footprint();

@@ -185,13 +185,34 @@ def abort_output():
         check(got_log == got, f"last line of the log file ({what})", got, got_log)
 
 
-def main():
-    if "abort" in sys.argv[1:]:
-        return abort_output()
+def make_machine_meshes():
     mesh = workdir("bad_fix_mesh")
     subprocess.run([sys.executable, str(MESHES / "make_meshes.py"), "machine", "--out", str(mesh), "--diameter", "0.1",
                     "--ground-height", "0.3", "--depth-ratio", "2", "--embed", "0.05", "--chamber-length", "0.02",
                     "--travel", "0.05"], check=True, capture_output=True)
+    return mesh
+
+
+def unfix_order():
+    """unfix of fix tunnel_advance and of one of its meshes, in both orders,
+    then a run: clean (under test_sanitized.py: no use of the freed mesh)."""
+    mesh = make_machine_meshes()
+    prelude = f"include {ROOT / 'tests/decks/machine_prelude.in'}"
+    for first, second in (("shield", "tbm"), ("tbm", "shield")):
+        rc, text = run(DECK, {"prelude": prelude, "meshdir": mesh, "fixline": f"unfix {first}",
+                              "postlude": f"unfix {second}"}, np=NP, timeout=60, expect_ok=False)
+        bad = next((l for l in text.splitlines() if l.startswith("ERROR") or "Sanitizer" in l
+                    or "runtime error" in l), "")
+        check(rc == 0 and not bad, f"unfix {first}, then unfix {second}, then run 0", "exit 0, no error",
+              f"exit {rc}" + (f": {bad}" if bad else ""))
+
+
+def main():
+    if "abort" in sys.argv[1:]:
+        return abort_output()
+    if "unfix" in sys.argv[1:]:
+        return unfix_order()
+    mesh = make_machine_meshes()
     machine = f"include {ROOT / 'tests/decks/machine_prelude.in'}"
     n, failures = 0, []
     for style, line, want, prelude in cases():

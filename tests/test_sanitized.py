@@ -3,7 +3,7 @@
 (issue 7, item 5): builds liggghts-epb with -DEPB_SANITIZE=ON (every project
 source instrumented; Debian's libliggghts is not) and runs the small test
 decks on it: slab mapping, conditioning zone, the tiny tunnel drive, the
-slump extremes.  Any sanitizer report ends the run with a non-zero exit,
+slump extremes, unfix of the machine and its meshes in both orders.  Any sanitizer report ends the run with a non-zero exit,
 which fails the test.
 
   test_sanitized.py --build-dir DIR --ground DIR
@@ -33,7 +33,7 @@ def main():
                UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1")
     here = pathlib.Path(__file__).resolve().parent
     runs = [["test_slab_mapping.py", "--np", "1"], ["test_zone.py", "--np", "1"],
-            ["test_extreme.py", "slump", "--np", "1"],
+            ["test_extreme.py", "slump", "--np", "1"], ["test_fix_errors.py", "unfix", "--np", "1"],
             ["test_tunnel.py", "invariants", "--np", "1", "--ground", str(GROUND)]]
     for args in runs:
         p = subprocess.run([sys.executable, str(here / args[0])] + args[1:], env=env, capture_output=True, text=True)
