@@ -13,7 +13,8 @@
 // scaled down for a stiff specimen does not slow the approach), and
 // every platen particle gets velocity (vx, 0, vz), no spin and no force, so
 // the time integration moves the layer rigidly.  Define it after every fix
-// that adds forces (gravity, walls): their forces must be in the sum.
+// that adds forces (gravity, walls): their forces must be in the sum, and a
+// later post_force fix is refused at init.
 
 #include "fix_shear_platen.h"
 
@@ -77,15 +78,16 @@ FixShearPlaten::FixShearPlaten(LAMMPS *lmp, int narg, char **arg)
 int FixShearPlaten::setmask() { return POST_FORCE; }
 
 void FixShearPlaten::init() {
-  // a later fix adding forces would act on the platen after the sum
+  // a later fix adding forces (gravity, walls, any post_force fix) would act
+  // on the platen after the sum, and its force would be missing from it
   bool after = false;
   for (int i = 0; i < modify->nfix; i++) {
     if (modify->fix[i] == this)
       after = true;
-    else if (after && (modify->fmask[i] & POST_FORCE) && strncmp(modify->fix[i]->style, "wall/gran", 9) == 0)
+    else if (after && (modify->fmask[i] & (POST_FORCE | POST_FORCE_RESPA)))
       epb_args::fail(error, this,
-                     std::string("fix ") + modify->fix[i]->id +
-                         " (wall/gran) is defined after it: define the platen last");
+                     std::string("fix ") + modify->fix[i]->id + " (" + modify->fix[i]->style +
+                         ") adds forces and is defined after it: define the platen last");
   }
 }
 

@@ -80,6 +80,14 @@ DECK_CHECK_CASES = [
     ("fix c all deck_check tunnel n 2 integer maybe", "fix deck_check: 'integer' must be yes|no, got 'maybe'"),
 ]
 
+# a fix line and a second one after it (postlude): (style, line, postlude, expected message)
+ORDER_FAULTS = [
+    ("shear_platen", "fix bad all shear_platen stress 1e5 area 0.2 gain 0.2", "fix g all gravity 9.81 vector 0 0 -1",
+     "fix g (gravity) adds forces and is defined after it: define the platen last"),
+    ("shear_platen", "fix bad all shear_platen stress 1e5 area 0.2 gain 0.2", "fix f all addforce 0 0 1",
+     "fix f (addforce) adds forces and is defined after it: define the platen last"),
+]
+
 FAULTS = {
     "pos": [("-1", "must be > 0"), ("0", "must be > 0"), ("abc", "must be a finite number"),
             ("nan", "must be a finite number"), ("inf", "must be a finite number"),
@@ -140,6 +148,19 @@ def cases():
         yield style, f"fix bad all {style} {head} {base} frobnicate 1", "unknown keyword 'frobnicate'", prelude
     for style, line, want in LINE_FAULTS:
         yield style, line, want, FIXES[style][2]
+
+
+def order_cases():
+    """A fix that must come after others, with one defined after it."""
+    failures = []
+    for style, line, postlude, want in ORDER_FAULTS:
+        rc, text = run(DECK, {"fixline": line, "postlude": postlude}, np=NP, timeout=60, expect_ok=False)
+        errors = [l for l in text.splitlines() if l.startswith("ERROR")]
+        expected = f"ERROR: fix {style} bad: {want}"
+        got = f"rc {rc}: " + (errors[0] if errors else "(no ERROR line)")
+        if rc == 0 or not errors or not errors[0].startswith(expected):
+            failures.append(f"[{line}; {postlude}] expected '{expected}', got {got}")
+    return failures
 
 
 def deck_check_cases():
@@ -227,8 +248,8 @@ def main():
         if rc == 0 or not errors or not got.startswith(f"ERROR: {expected}") or "Segmentation" in text:
             failures.append(f"[{line}] expected rc != 0 and 'ERROR: {expected}', got rc {rc}: {got}")
     n_fix = n
-    failures += deck_check_cases()
-    n += len(DECK_CHECK_CASES)
+    failures += deck_check_cases() + order_cases()
+    n += len(DECK_CHECK_CASES) + len(ORDER_FAULTS)
     for deck, var, value in deck_cases():
         n += 1
         out = workdir("bad_deck")
