@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
@@ -20,6 +21,13 @@ namespace epb_args {
 enum Bound { ANY, NONNEGATIVE, POSITIVE };
 
 inline std::string fix_name(const Fix *fix) { return std::string("fix ") + fix->style + " " + fix->id; }
+
+// A number in its shortest form (%g: 0.01, not std::to_string's 0.010000).
+inline std::string num(double v) {
+  char text[32];
+  snprintf(text, sizeof text, "%g", v);
+  return text;
+}
 
 [[noreturn]] inline void fail(Error *error, const Fix *fix, const std::string &what) {
   const std::string msg = fix_name(fix) + ": " + what;

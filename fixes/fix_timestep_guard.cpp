@@ -36,7 +36,7 @@ FixTimestepGuard::FixTimestepGuard(LAMMPS *lmp, int narg, char **arg)
   if (kmax_ < 0.0) fail(error, this, "missing required keyword 'kmax'");
   if (fraction_ >= 2.0)
     fail(error, this,
-         "'fmax' must be < 2 (velocity Verlet's stability limit), got " + std::to_string(fraction_));
+         "'fmax' must be < 2 (velocity Verlet's stability limit), got " + num(fraction_));
   if (!atom->rmass_flag) fail(error, this, "needs per-particle masses (atom_style sphere)");
   scalar_flag = 1;  // dt / sqrt(m_min / kmax) of the current run
   global_freq = 1;

@@ -104,7 +104,7 @@ FixTunnelAdvance::FixTunnelAdvance(LAMMPS *lmp, int narg, char **arg)
   if (std::isnan(target_)) target_ = face_start_;
   if (target_ < face_start_)
     fail(error, this,
-         "'target' " + std::to_string(target_) + " is behind 'face' " + std::to_string(face_start_) +
+         "'target' " + num(target_) + " is behind 'face' " + num(face_start_) +
              ": the machine only advances");
   for (char *mid : mesh_ids_) {
     Fix *f = other_fix(error, modify, this, "meshes", mid, "mesh/surface");

@@ -43,7 +43,7 @@ LINE_FAULTS = [
     ("tunnel_advance", "fix bad all tunnel_advance meshes 1 tbm diameter 0.1 axis_z 0 chamber 0.02 face 0.05",
      "'meshes' fix 'tbm' is style tunnel_advance, expected mesh/surface"),
     ("tunnel_advance", "fix bad all tunnel_advance meshes 1 shield diameter 0.1 axis_z 0 chamber 0.02 face 0.05 target 0.01",
-     "'target' 0.010000 is behind 'face' 0.050000: the machine only advances"),
+     "'target' 0.01 is behind 'face' 0.05: the machine only advances"),
     ("tunnel_advance", "fix bad all tunnel_advance meshes 1 shield axis_z 0 chamber 0.02 face 0.05",
      "missing required keyword 'diameter'"),
     ("tunnel_advance", "fix bad all tunnel_advance meshes 0 shield diameter 0.1 axis_z 0 chamber 0.02 face 0.05",
@@ -67,7 +67,7 @@ LINE_FAULTS = [
     ("slab2d", "fix bad all slab2d thickness 1", "missing required keyword 'density'"),
     ("shear_platen", "fix bad all shear_platen area 0.2 gain 0.2", "missing required keyword 'stress'"),
     ("timestep_guard", "fix bad all timestep_guard fmax 0.1", "missing required keyword 'kmax'"),
-    ("timestep_guard", "fix bad all timestep_guard kmax 1e8 fmax 2.5", "'fmax' must be < 2 (velocity Verlet's stability limit), got 2.500000"),
+    ("timestep_guard", "fix bad all timestep_guard kmax 1e8 fmax 2.5", "'fmax' must be < 2 (velocity Verlet's stability limit), got 2.5"),
     ("timestep_guard", "fix bad all timestep_guard kmax 1e30 fmax 0.2", "timestep"),
 ]
 
