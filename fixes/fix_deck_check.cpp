@@ -4,6 +4,7 @@
 // name neither the deck nor the user's input).
 //
 //   fix ID all deck_check DECK NAME VALUE [gt|ge|lt|le LIMIT] ... [integer yes|no]
+//   fix ID all deck_check DECK files STEP PATH ...
 
 #include "fix_deck_check.h"
 
@@ -13,6 +14,9 @@
 #include <cstring>
 #include <string>
 
+#include <unistd.h>
+
+#include "comm.h"
 #include "error.h"
 
 using namespace LAMMPS_NS;
@@ -30,6 +34,21 @@ bool parse(const char *text, double &v) {
 }  // namespace
 
 FixDeckCheck::FixDeckCheck(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {
+  // files STEP PATH...: a deck's shell step (a script) made its files.
+  // LAMMPS's shell ignores a command's exit status, so a script that refused
+  // its arguments would leave the deck to go on without (or with stale) files.
+  if (narg >= 7 && strcmp(arg[4], "files") == 0) {
+    for (int i = 6; i < narg; i++) {
+      int made = 0;
+      if (comm->me == 0) made = access(arg[i], R_OK) == 0;
+      MPI_Bcast(&made, 1, MPI_INT, 0, world);
+      if (!made)
+        error->all(FLERR, (std::string("deck ") + arg[3] + ": shell step '" + arg[5] + "' failed: it made no " +
+                           arg[i] + " (its own message is above)")
+                              .c_str());
+    }
+    return;
+  }
   if (narg < 6 || (narg - 6) % 2 != 0)
     error->all(FLERR,
                "fix deck_check: usage: fix ID group deck_check DECK NAME VALUE [gt|ge|lt|le LIMIT] ... "

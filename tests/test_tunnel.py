@@ -15,10 +15,12 @@
               removes more and holds a lower chamber pressure
   extend      a case finished at 0.45 m and driven on to 0.6 m keeps its
               tunnel lined back to the launch (no soil inside the lining)
+  refusals    milestones beyond last_milestone or out of order, a point
+              outside the ground, a refused mesh script: one-line errors
   lining      with machine friction, a moving lining drags the soil over it
               forward; a still one (lining still) leaves that soil behind
 
-  test_tunnel.py {invariants|ranks|restart|pressure|extend|lining} --np N --ground DIR
+  test_tunnel.py {invariants|ranks|restart|pressure|extend|lining|refusals} --np N --ground DIR
 """
 import math
 import pathlib
@@ -249,6 +251,32 @@ def lining():
     check(abs(carried["still"]) < 0.25 * carried["moving"], "the same on a still lining",
           f"|.| < a quarter of the moving lining's ({0.25 * carried['moving']:.3f})", f"{carried['still']:.3f}")
 
+def refusals():
+    """Deck inputs that would run and write wrong files stop at once, with one
+    line naming the deck, the input and the value (or the failed step)."""
+    cases = [({"milestones": [0.45, 0.7]}, "deck tunnel: 'milestones' must be <= 0.6, got '0.7'", None),
+             ({"milestones": [0.6, 0.45]}, "deck tunnel: 'milestones' must be > 0.6, got '0.45'", None),
+             ({"obs_x": 100}, "deck tunnel: 'point_A(obs_x=100,obs_a_depth=0.1)_particles_in_circle' must be >= 1, "
+              "got '0'", None),
+             ({"depth_ratio": 10}, "deck tunnel: shell step 'meshes/make_meshes.py machine' failed: it made no ",
+              "puts the invert below the base")]
+    for extra, want, before in cases:
+        out = workdir("tunnel_refused")
+        rc, text = run(DECKS / "tunnel/in.tunnel", dict(CASE, out=out, **extra), np=NP, cwd=out, timeout=120,
+                       expect_ok=False)
+        lines = text.splitlines()
+        errors = [k for k, l in enumerate(lines) if l.startswith("ERROR")]
+        got = lines[errors[0]] if errors else f"(no ERROR line; rc {rc})"
+        check(rc != 0 and got.startswith("ERROR: " + want), f"first error with {extra}", f"'ERROR: {want}...'", got)
+        if before:
+            # (the script writes it to stderr)
+            said = any(before in l for l in lines)
+            check(said, f"the script's own refusal in the output ({extra})", f"a line with '{before}'",
+                  "there" if said else "none")
+        dumps = sorted(p.name for p in out.glob("field_*.dump"))
+        check(not dumps, f"field dumps written ({extra})", "none", dumps)
+
+
 if __name__ == "__main__":
     {"invariants": invariants, "ranks": ranks, "restart": restart, "pressure": pressure, "extend": extend,
-     "lining": lining}[MODE]()
+     "lining": lining, "refusals": refusals}[MODE]()
