@@ -264,21 +264,49 @@ void FixChamberDelete::remove(double area_wanted) {
   in_chamber_ -= static_cast<int>(chosen.size());
 }
 
+// The record starts with its version, a negative number: a record of
+// version 1 (no version field) starts with the target area, never negative.
+// Version 2 adds the pressure servo's state (its running sum, sample count
+// and last mean) and the particle count, so a resumed run takes the same
+// servo decisions as a straight one.
+namespace {
+const double RESTART_VERSION = -2.0;
+const int RESTART_SIZE = 10;
+}  // namespace
+
 void FixChamberDelete::write_restart(FILE *fp) {
-  const double list[4] = {target_area_, removed_area_, static_cast<double>(removed_), last_travelled_};
+  const double list[RESTART_SIZE] = {RESTART_VERSION,
+                                     target_area_,
+                                     removed_area_,
+                                     static_cast<double>(removed_),
+                                     last_travelled_,
+                                     pressure_sum_,
+                                     static_cast<double>(pressure_samples_),
+                                     pressure_,
+                                     static_cast<double>(expected_),
+                                     static_cast<double>(in_chamber_)};
   if (comm->me == 0) {
     int size = sizeof(list);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 4, fp);
+    fwrite(list, sizeof(double), RESTART_SIZE, fp);
   }
 }
 
 void FixChamberDelete::restart(char *buf) {
   const double *list = reinterpret_cast<double *>(buf);
-  target_area_ = list[0];
-  removed_area_ = list[1];
-  removed_ = static_cast<bigint>(list[2]);
-  last_travelled_ = list[3];
+  if (list[0] != RESTART_VERSION)
+    epb_args::fail(error, this,
+                   "restart record is of an older version (without the pressure servo's state): "
+                   "resume from a restart this version wrote, or start from the ground");
+  target_area_ = list[1];
+  removed_area_ = list[2];
+  removed_ = static_cast<bigint>(list[3]);
+  last_travelled_ = list[4];
+  pressure_sum_ = list[5];
+  pressure_samples_ = static_cast<bigint>(list[6]);
+  pressure_ = list[7];
+  expected_ = static_cast<bigint>(list[8]);
+  in_chamber_ = static_cast<int>(list[9]);
 }
 
 double FixChamberDelete::compute_scalar() { return static_cast<double>(removed_); }

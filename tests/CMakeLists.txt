@@ -43,7 +43,7 @@ set_tests_properties(help_lists_project_fixes PROPERTIES
 set(EPB_TEST_GROUND ${CMAKE_BINARY_DIR}/test_ground)
 epb_test(ground_tiny_np2 test_ground.py 2 900 --out ${EPB_TEST_GROUND})
 set_tests_properties(ground_tiny_np2 PROPERTIES FIXTURES_SETUP tiny_ground)
-foreach(mode_np invariants:1 invariants:2 ranks:1 restart:1 restart:2 pressure:1 pressure:2
+foreach(mode_np invariants:1 invariants:2 ranks:1 restart:1 restart:2 restart_pressure:1 pressure:1 pressure:2
                 extend:1 extend:2 lining:1 lining:2 refusals:1)
   string(REPLACE ":" ";" parts ${mode_np})
   list(GET parts 0 mode)

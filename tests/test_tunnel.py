@@ -9,7 +9,9 @@
   ranks       1 and 2 ranks: particle counts within 3 at every row, exact
               bookkeeping on both, displacement histories within 0.1 d50
   restart     stopping at 0.45 m with a restart file and resuming to 0.6 m
-              gives the run that went straight through
+              gives the run that went straight through (chamber pressure
+              included)
+  restart_pressure  the same in chamber_delete's pressure mode
   pressure    chamber_delete's pressure mode, asked for the face pressure,
               removes less than rate mode; asked for a thousandth of it, it
               removes more and holds a lower chamber pressure
@@ -20,7 +22,7 @@
   lining      with machine friction, a moving lining drags the soil over it
               forward; a still one (lining still) leaves that soil behind
 
-  test_tunnel.py {invariants|ranks|restart|pressure|extend|lining|refusals} --np N --ground DIR
+  test_tunnel.py {invariants|ranks|restart|restart_pressure|pressure|extend|lining|refusals} --np N --ground DIR
 """
 import math
 import pathlib
@@ -90,11 +92,15 @@ def invariants():
 
 
 def compare(a, b, what, tol):
-    """Exact comparison: same particle counts and displacement histories."""
+    """Exact comparison: same particle counts, chamber pressures and
+    displacement histories."""
     ra, rb = history(a), history(b)
     check(len(ra) == len(rb), f"history rows ({what})", len(ra), len(rb))
     counts = sum(1 for x, y in zip(ra, rb) if x["particles"] != y["particles"])
     check(counts == 0, f"rows whose particle counts differ ({what})", 0, counts)
+    first = next((x["face_proto"] for x, y in zip(ra, rb) if x["chamber_pressure"] != y["chamber_pressure"]), None)
+    check(first is None, f"first face position [m] whose chamber pressure differs ({what})", "none",
+          first)
     worst = max(abs(x[k] - y[k]) for x, y in zip(ra, rb) for k in ("ax", "az", "bx", "bz", "cx", "cz"))
     check(worst <= tol, f"largest difference of the A/B/C displacement histories [m] ({what})", f"<= {tol:g}",
           f"{worst:.3g}")
@@ -156,14 +162,14 @@ def ranks():
     compare_statistics(one, two, "1 against 2 ranks", scene(one)["d50"])
 
 
-def restart():
-    straight, _ = drive()
+def restart(**servo):
+    straight, _ = drive(**servo)
     # same machine (same target, so the same meshes), stopped at 0.45 m
-    part, _ = drive(milestones=[0.45])
+    part, _ = drive(milestones=[0.45], **servo)
     shutil.copy(part / "tunnel_end.restart", part / "mid.restart")
     # the machine's target comes from the deck; resume to the end
     _, text = run(DECKS / "tunnel/in.tunnel",
-                  dict(CASE, out=part, resume=1, restart_file=part / "mid.restart", milestones="0.6"),
+                  dict(CASE, out=part, resume=1, restart_file=part / "mid.restart", milestones="0.6", **servo),
                   np=NP, cwd=part, timeout=900)
     if NP == 1:
         compare(straight, part, "straight against stopped and resumed", 0.0)
@@ -279,4 +285,10 @@ def refusals():
 
 if __name__ == "__main__":
     {"invariants": invariants, "ranks": ranks, "restart": restart, "pressure": pressure, "extend": extend,
-     "lining": lining, "refusals": refusals}[MODE]()
+     "lining": lining, "refusals": refusals,
+     # the chamber pressure servo resumed 216 steps into a 500-step removal
+     # interval (its running mean is in the restart file); a target and gain
+     # that keep the servo off its clamps (the tiny chamber's pressure is
+     # mostly 0, now and then 2e4 to 4e4 Pa), so a changed mean changes removal
+     "restart_pressure": lambda: restart(excavation="pressure", chamber_pressure=1e3, pressure_gain=0.5,
+                                         every=500)}[MODE]()
