@@ -1,8 +1,10 @@
 """Shared helpers of the epb-dem test suite: run the real liggghts-epb on a
 deck (serially or under mpirun), read its thermo output, and state checks
 that say what was expected and what came."""
+import atexit
 import os
 import pathlib
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -32,8 +34,32 @@ def close(what, got, want, rel):
     check(abs(got - want) <= rel * abs(want), what, f"{want:.6g} within {rel:.1%}", f"{got:.6g}")
 
 
+_workdirs = []
+_failed = False
+
+
+def _note_failure(*exc):
+    global _failed
+    _failed = True
+    sys.__excepthook__(*exc)
+
+
+sys.excepthook = _note_failure
+
+
+@atexit.register
+def _remove_workdirs():
+    """A passing test leaves no folders behind; a failing one keeps them to
+    look at (and EPB_KEEP=1 keeps them always)."""
+    if _failed or os.environ.get("EPB_KEEP"):
+        return
+    for d in _workdirs:
+        shutil.rmtree(d, ignore_errors=True)
+
+
 def workdir(name):
     d = pathlib.Path(tempfile.mkdtemp(prefix=f"epb_{name}_"))
+    _workdirs.append(d)
     return d
 
 

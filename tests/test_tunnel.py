@@ -5,7 +5,8 @@
               bookkeeping (present + removed = initial) at every history row;
               removed area within one particle of the imported area; no
               particle centre inside the lining behind the bulkhead; the
-              particles' VTK file, read by VTK, equals the text dump
+              particles' VTK file, read by VTK, equals the text dump; the
+              .pvd collections list every milestone's files
   ranks       1 and 2 ranks: particle counts within 3 at every row, exact
               bookkeeping on both, displacement histories within 0.1 d50
   restart     stopping at 0.45 m with a restart file and resuming to 0.6 m
@@ -28,6 +29,7 @@ import math
 import pathlib
 import shutil
 import sys
+import xml.etree.ElementTree as ET
 
 import numpy as np
 
@@ -89,6 +91,19 @@ def invariants():
     outside = int(((zone_x < face - s["chamber"] - slack) | (zone_x > face + s["cap_depth"] + slack)).sum())
     check(outside == 0, "conditioned particles outside bulkhead..cap tip", 0, outside)
     vtk_matches_dump(out, "0.6")
+    pvd_lists_milestones(out, CASE["milestones"])
+
+
+def pvd_lists_milestones(out, milestones):
+    """vtk/particles.pvd and vtk/machine.pvd list one file per milestone, at
+    the face position as time, and VTK reads every file they list."""
+    for stem in ("particles", "machine"):
+        sets = ET.parse(out / f"vtk/{stem}.pvd").getroot().findall("./Collection/DataSet")
+        times = [float(d.get("timestep")) for d in sets]
+        check(times == [float(m) for m in milestones], f"times in vtk/{stem}.pvd", milestones, times)
+        for d in sets:
+            n = len(epb_vtk.read_vtk(out / "vtk" / d.get("file"))["points"])
+            check(n > 0, f"points VTK reads from {d.get('file')} (listed in {stem}.pvd)", "> 0", n)
 
 
 def compare(a, b, what, tol):
