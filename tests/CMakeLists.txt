@@ -11,6 +11,8 @@ endfunction()
 
 epb_test(slab_mapping_np1 test_slab_mapping.py 1 120)
 epb_test(slab_mapping_np2 test_slab_mapping.py 2 120)
+epb_test(local_damping_np1 test_local_damping.py 1 120)
+epb_test(local_damping_np2 test_local_damping.py 2 120)
 epb_test(fix_errors_np1 test_fix_errors.py 1 900)
 epb_test(machine_meshes test_meshes.py 1 60)
 epb_test(calibration_shear_np1 test_calibration.py 1 900 shear)
