@@ -40,6 +40,11 @@ set_tests_properties(help_lists_project_fixes PROPERTIES
 set(EPB_TEST_GROUND ${CMAKE_BINARY_DIR}/test_ground)
 epb_test(ground_tiny_np2 test_ground.py 2 900 --out ${EPB_TEST_GROUND})
 set_tests_properties(ground_tiny_np2 PROPERTIES FIXTURES_SETUP tiny_ground)
+# The deck's local-damping path (fix local_damping while the layers are made,
+# off for the final settle), with a finer settle check and a faster plate so
+# that it stays short; such a ground is looser (doc/ground.md).
+epb_test(ground_tiny_damped_np2 test_ground.py 2 600 --out ${CMAKE_BINARY_DIR}/test_ground_damped
+         --var local_damping=0.7 --var t_check=0.005 --var v_compact=0.5 --e-tol 0.02)
 foreach(mode_np invariants:1 invariants:2 ranks:1 restart:1 restart:2 pressure:1 pressure:2
                 extend:1 extend:2 lining:1 lining:2)
   string(REPLACE ":" ";" parts ${mode_np})

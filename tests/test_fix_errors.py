@@ -99,7 +99,8 @@ FAULTS = {
 DECKS_VARS = {
     "ground/in.ground": {"width": "box:pos", "height": "box:pos", "layers": "box:int1", "e_target": "pos",
                          "mu_deposit": "nonneg", "compact": "nonneg", "v_compact": "pos",
-                         "ke_tol": "pos", "settle_max": "int1", "g": "pos", "box_top": "pos", "scene": "-"},
+                         "ke_tol": "pos", "settle_max": "int1", "g": "pos", "box_top": "pos", "scene": "-",
+                         "t_check": "pos", "local_damping": "nonneg"},
     "slump/in.slump": {"col_width": "pos", "col_height": "box:pos", "lift_speed": "pos", "e_target": "pos",
                        "ke_tol": "pos", "size_scale": "box:pos", "settle_max": "int1", "g": "pos",
                        "rho": "pos", "thickness": "pos", "kn": "pos", "kt": "nonneg", "mu_soil": "nonneg",
