@@ -4,6 +4,7 @@
 // name neither the deck nor the user's input).
 //
 //   fix ID all deck_check DECK NAME VALUE [gt|ge|lt|le LIMIT] ... [integer yes]
+//   fix ID all deck_check DECK NAME WORD one_of WORD1|WORD2|...
 
 #include "fix_deck_check.h"
 
@@ -27,14 +28,29 @@ bool parse(const char *text, double &v) {
   return end != text && *end == '\0' && errno == 0 && std::isfinite(v);
 }
 
+bool is_one_of(const std::string &word, const std::string &choices) {
+  size_t start = 0;
+  while (true) {
+    const size_t bar = choices.find('|', start);
+    if (choices.compare(start, bar == std::string::npos ? std::string::npos : bar - start, word) == 0) return true;
+    if (bar == std::string::npos) return false;
+    start = bar + 1;
+  }
+}
+
 }  // namespace
 
 FixDeckCheck::FixDeckCheck(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {
   if (narg < 6 || (narg - 6) % 2 != 0)
     error->all(FLERR,
                "fix deck_check: usage: fix ID group deck_check DECK NAME VALUE [gt|ge|lt|le LIMIT] ... "
-               "[integer yes]");
+               "[integer yes] | DECK NAME WORD one_of WORD1|WORD2...");
   const std::string where = std::string("deck ") + arg[3] + ": '" + arg[4] + "'";
+  if (narg == 8 && strcmp(arg[6], "one_of") == 0) {
+    if (!is_one_of(arg[5], arg[7]))
+      error->all(FLERR, (where + " must be " + arg[7] + ", got '" + arg[5] + "'").c_str());
+    return;
+  }
   double value = 0.0;
   if (!parse(arg[5], value))
     error->all(FLERR, (where + " must be a finite number, got '" + arg[5] + "'").c_str());

@@ -10,7 +10,7 @@ class LAMMPS;
 
 namespace epb {
 
-// Registers every style listed in fixes/fix_list.h with lmp's Modify.
+// Registers every style listed in fixes/fix_list.h (Modify) and fixes/pair_list.h (Force).
 void register_project_fixes(LAMMPS_NS::LAMMPS *lmp);
 
 // Prints the project's style names, one line each, for `liggghts-epb -h`.

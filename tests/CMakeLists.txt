@@ -19,6 +19,12 @@ epb_test(calibration_slump_np2 test_calibration.py 2 900 slump)
 epb_test(zone_membership_np1 test_zone.py 1 300)
 epb_test(zone_membership_np2 test_zone.py 2 300)
 
+# The fast contact path (pair gran/disc2d) against the stock pair gran:
+# identical outputs on the shear and slump decks (the tunnel's below).
+epb_test(contact_path_shear_np1 test_contact_path.py 1 600 shear)
+epb_test(contact_path_shear_np2 test_contact_path.py 2 600 shear)
+epb_test(contact_path_slump_np1 test_contact_path.py 1 600 slump)
+
 # Stability suite (issue 7): closed elastic system, stiff springs, extremes.
 epb_test(stability_energy_np1 test_stability.py 1 600 energy)
 epb_test(stability_energy_np2 test_stability.py 2 600 energy)
@@ -47,6 +53,13 @@ foreach(mode_np invariants:1 invariants:2 ranks:1 restart:1 restart:2 pressure:1
            COMMAND ${EPB_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_tunnel.py ${mode} --np ${np}
                    --ground ${EPB_TEST_GROUND})
   set_tests_properties(tunnel_${mode}_np${np} PROPERTIES ENVIRONMENT "${EPB_TEST_ENV}" TIMEOUT 900
+                       PROCESSORS ${np} FIXTURES_REQUIRED tiny_ground)
+endforeach()
+foreach(np 1 2)
+  add_test(NAME contact_path_tunnel_np${np}
+           COMMAND ${EPB_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_contact_path.py tunnel --np ${np}
+                   --ground ${EPB_TEST_GROUND})
+  set_tests_properties(contact_path_tunnel_np${np} PROPERTIES ENVIRONMENT "${EPB_TEST_ENV}" TIMEOUT 900
                        PROCESSORS ${np} FIXTURES_REQUIRED tiny_ground)
 endforeach()
 add_test(NAME stability_stiff_np1

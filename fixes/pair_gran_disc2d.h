@@ -1,0 +1,43 @@
+// pair gran/disc2d: the decks' contact law (linear springs, absolute viscous
+// damping, tangential history with the Coulomb limit) for spheres on y = 0,
+// in a loop written for that case alone.  See doc/pair_gran_disc2d.md.
+
+#ifdef PAIR_CLASS
+
+PairStyle(gran/disc2d, PairGranDisc2d)
+
+#else
+
+#ifndef EPB_PAIR_GRAN_DISC2D_H
+#define EPB_PAIR_GRAN_DISC2D_H
+
+#include <vector>
+
+#include "pair_gran_proxy.h"
+
+namespace LAMMPS_NS {
+
+class PairGranDisc2d : public PairGranProxy {
+ public:
+  explicit PairGranDisc2d(class LAMMPS *lmp);
+
+  void settings(int narg, char **arg) override;
+  void init_granular() override;
+
+ protected:
+  void compute_force(int eflag, int vflag, int addflag) override;
+
+ private:
+  void require_supported_setup();
+  void load_type_pair_matrices();
+  std::vector<double> type_pair_matrix(const char *name) const;
+
+  // per type pair, row-major over [itype * ntypes_row + jtype], types from 1
+  int ntypes_row_;
+  std::vector<double> kn_, kt_, gamman_, gammat_, friction_;
+};
+
+}  // namespace LAMMPS_NS
+
+#endif
+#endif

@@ -1,0 +1,161 @@
+#!/usr/bin/env python3
+"""The fast contact path (pair gran/disc2d, -var contact fast) against the
+stock one (LIGGGHTS's pair gran, -var contact stock), on the decks users run:
+
+  tunnel  the tiny tunnel drive from 0.3 to 0.45 m (soil, conditioned soil,
+          container and machine contacts, sliding and sticking; deletion by
+          chamber_delete, type switches by region_friction, re-neighbouring,
+          and on 2 ranks migration and ghost pairs) on both paths: every
+          history row and every output file identical, the end restart file
+          (positions, velocities, spins, contact history) byte for byte up to
+          the sign of zeros; then
+          the stock path's 0.45 m restart driven on to 0.6 m by both paths
+          (the contact history read back from a restart the other path
+          wrote): again identical
+  shear   a short simple shear (frictional soil on a rough platen, servo):
+          shear.csv and the specimen identical
+  slump   a small slump (frictionless and frictional walls, friction 0.3):
+          slump.csv and the final heap identical
+
+The kernel computes the stock model's arithmetic in the stock order, so the
+paths are expected to agree to the last bit, not only within a tolerance; a
+difference is reported with its largest relative size.
+
+  test_contact_path.py {tunnel|shear|slump} --np N [--ground DIR]
+"""
+import filecmp
+import pathlib
+import shutil
+import sys
+
+from epb_testlib import DECKS, check, history, main_np, run, workdir
+
+NP = main_np()
+MODE = sys.argv[1]
+PATHS = ("stock", "fast")
+
+
+def numbers(path):
+    """Every number of a text output, in order (for the size of a difference)."""
+    out = []
+    for word in pathlib.Path(path).read_text().split():
+        try:
+            out.append(float(word.strip(",")))
+        except ValueError:
+            for part in word.split(","):
+                try:
+                    out.append(float(part))
+                except ValueError:
+                    pass
+    return out
+
+
+def largest_relative_difference(a, b):
+    na, nb = numbers(a), numbers(b)
+    if len(na) != len(nb):
+        return f"{len(na)} against {len(nb)} numbers"
+    worst = max((abs(x - y) / max(abs(x), abs(y), 1e-300) for x, y in zip(na, nb)), default=0.0)
+    return f"largest relative difference {worst:.3g}"
+
+
+def signed_zeros_only(a, b):
+    """Whether two binary files differ only in the sign of zeros: the stock
+    model adds terms that are zero on the slab (the y components), which can
+    leave a -0.0 where the fast path keeps +0.0 (an 8-byte word of zeros
+    whose top byte is 0x80; equal as numbers)."""
+    x, y = a.read_bytes(), b.read_bytes()
+    if len(x) != len(y):
+        return False, f"{len(x)} against {len(y)} bytes"
+    diffs = [k for k in range(len(x)) if x[k] != y[k]]
+    for k in diffs:
+        word_x, word_y = x[k - 7:k + 1], y[k - 7:k + 1]
+        if not ({x[k], y[k]} == {0x00, 0x80} and word_x[:7] == bytes(7) and word_y[:7] == bytes(7)):
+            return False, f"byte {k} differs ({x[k]:#x} against {y[k]:#x})"
+    return True, f"identical up to {len(diffs)} signed zeros"
+
+
+KERNEL_LINE = "pair gran/disc2d: disc contact kernel"
+
+
+def ran_on(contact, text, what):
+    """The run's log says which pair computed it: the kernel announces itself."""
+    used = KERNEL_LINE in text
+    check(used == (contact == "fast"), f"disc kernel announced in the {contact} run ({what})",
+          contact == "fast", used)
+
+
+def same_files(dirs, names, what):
+    for name in names:
+        a, b = (d / name for d in dirs)
+        check(a.exists() and b.exists(), f"{name} written on both paths ({what})", "both", f"{a.exists()}, {b.exists()}")
+        if name.endswith(".restart"):
+            same, detail = signed_zeros_only(a, b)
+        else:
+            same = filecmp.cmp(a, b, shallow=False)
+            detail = "identical" if same else largest_relative_difference(a, b)
+        check(same, f"{name}, stock against fast path ({what}, {NP} rank(s))", "identical", detail)
+
+
+def tunnel():
+    ground = pathlib.Path(sys.argv[sys.argv.index("--ground") + 1]).resolve()
+    case = {"scene": "tiny", "ground": ground, "speed": 0.4, "chamber_length": 0.25, "openings": 1,
+            "milestones": [0.45], "last_milestone": 0.6, "mu_cond": 0.1, "python": sys.executable,
+            "progress": 100000}
+    first = {}
+    for contact in PATHS:
+        out = workdir(f"path_{contact}")
+        _, text = run(DECKS / "tunnel/in.tunnel", dict(case, out=out, contact=contact), np=NP, cwd=out)
+        ran_on(contact, text, "tunnel")
+        first[contact] = out
+    dirs = [first[c] for c in PATHS]
+    rows = history(dirs[0])
+    check(rows[-1]["particles"] < rows[-1]["initial"], "particles excavated in the drive", "> 0",
+          rows[-1]["initial"] - rows[-1]["particles"])
+    same_files(dirs, ["history.csv", "field_0.45.dump", "contacts_0.45.dump", "tunnel_end.restart"], "0.3 -> 0.45 m")
+
+    # the stock path's restart, driven on by each path
+    second = {}
+    for contact in PATHS:
+        out = workdir(f"resume_{contact}")
+        shutil.copy(first["stock"] / "resume.in", out / "resume.in")
+        _, text = run(DECKS / "tunnel/in.tunnel",
+                      dict(case, out=out, contact=contact, resume=1,
+                           restart_file=first["stock"] / "tunnel_end.restart", milestones=[0.6]), np=NP, cwd=out)
+        ran_on(contact, text, "tunnel resumed")
+        second[contact] = out
+    same_files([second[c] for c in PATHS], ["history.csv", "field_0.6.dump", "contacts_0.6.dump",
+                                            "tunnel_end.restart"], "resumed 0.45 -> 0.6 m from a stock restart")
+    for d in list(first.values()) + list(second.values()):
+        shutil.rmtree(d)
+
+
+def shear():
+    outs = []
+    for contact in PATHS:
+        out = workdir(f"shear_{contact}")
+        _, text = run(DECKS / "shear/in.shear", {"out": out, "contact": contact, "mu_soil": 0.5, "width": 0.1,
+                                                "height": 0.05, "shear_strain": 0.03, "gain": 0.5,
+                                                "python": sys.executable}, np=NP, cwd=out)
+        ran_on(contact, text, "shear")
+        outs.append(out)
+    same_files(outs, ["specimen.dump", "shear.csv"], "simple shear")
+    for d in outs:
+        shutil.rmtree(d)
+
+
+def slump():
+    outs = []
+    for contact in PATHS:
+        out = workdir(f"slump_{contact}")
+        _, text = run(DECKS / "slump/in.slump", {"out": out, "contact": contact, "mu_soil": 0.3, "col_width": 0.04,
+                                                "col_height": 0.06, "floor": 0.2, "lift_speed": 0.5,
+                                                "python": sys.executable}, np=NP, cwd=out)
+        ran_on(contact, text, "slump")
+        outs.append(out)
+    same_files(outs, ["slump.csv", "slump.dump"], "slump")
+    for d in outs:
+        shutil.rmtree(d)
+
+
+if __name__ == "__main__":
+    {"tunnel": tunnel, "shear": shear, "slump": slump}[MODE]()
