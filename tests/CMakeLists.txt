@@ -55,11 +55,14 @@ foreach(mode_np invariants:1 invariants:2 ranks:1 restart:1 restart:2 pressure:1
   set_tests_properties(tunnel_${mode}_np${np} PROPERTIES ENVIRONMENT "${EPB_TEST_ENV}" TIMEOUT 900
                        PROCESSORS ${np} FIXTURES_REQUIRED tiny_ground)
 endforeach()
-foreach(np 1 2)
-  add_test(NAME contact_path_tunnel_np${np}
-           COMMAND ${EPB_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_contact_path.py tunnel --np ${np}
+foreach(mode_np tunnel:1 tunnel:2 walls:1)
+  string(REPLACE ":" ";" parts ${mode_np})
+  list(GET parts 0 mode)
+  list(GET parts 1 np)
+  add_test(NAME contact_path_${mode}_np${np}
+           COMMAND ${EPB_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_contact_path.py ${mode} --np ${np}
                    --ground ${EPB_TEST_GROUND})
-  set_tests_properties(contact_path_tunnel_np${np} PROPERTIES ENVIRONMENT "${EPB_TEST_ENV}" TIMEOUT 900
+  set_tests_properties(contact_path_${mode}_np${np} PROPERTIES ENVIRONMENT "${EPB_TEST_ENV}" TIMEOUT 900
                        PROCESSORS ${np} FIXTURES_REQUIRED tiny_ground)
 endforeach()
 add_test(NAME stability_stiff_np1

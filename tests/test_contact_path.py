@@ -12,16 +12,22 @@ stock one (LIGGGHTS's pair gran, -var contact stock), on the decks users run:
           the stock path's 0.45 m restart driven on to 0.6 m by both paths
           (the contact history read back from a restart the other path
           wrote): again identical
+  walls   the container as plane walls against meshes (the fast path's
+          default against the reference), on the same drive: the A/B/C
+          histories part no more than the reference parts from itself at
+          another neighbour skin (round-off growing in a chaotic flow), and
+          the bookkeeping is exact on both
   shear   a short simple shear (frictional soil on a rough platen, servo):
           shear.csv and the specimen identical
   slump   a small slump (frictionless and frictional walls, friction 0.3):
           slump.csv and the final heap identical
 
-The kernel computes the stock model's arithmetic in the stock order, so the
+Both paths run with the container as meshes in the tunnel comparison (the
+walls mode compares the walls).  The kernel computes the stock model's arithmetic in the stock order, so the
 paths are expected to agree to the last bit, not only within a tolerance; a
 difference is reported with its largest relative size.
 
-  test_contact_path.py {tunnel|shear|slump} --np N [--ground DIR]
+  test_contact_path.py {tunnel|walls|shear|slump} --np N [--ground DIR]
 """
 import filecmp
 import pathlib
@@ -96,15 +102,19 @@ def same_files(dirs, names, what):
         check(same, f"{name}, stock against fast path ({what}, {NP} rank(s))", "identical", detail)
 
 
-def tunnel():
+def tiny_drive():
     ground = pathlib.Path(sys.argv[sys.argv.index("--ground") + 1]).resolve()
-    case = {"scene": "tiny", "ground": ground, "speed": 0.4, "chamber_length": 0.25, "openings": 1,
+    return {"scene": "tiny", "ground": ground, "speed": 0.4, "chamber_length": 0.25, "openings": 1,
             "milestones": [0.45], "last_milestone": 0.6, "mu_cond": 0.1, "python": sys.executable,
             "progress": 100000}
+
+
+def tunnel():
+    case = tiny_drive()
     first = {}
     for contact in PATHS:
         out = workdir(f"path_{contact}")
-        _, text = run(DECKS / "tunnel/in.tunnel", dict(case, out=out, contact=contact), np=NP, cwd=out)
+        _, text = run(DECKS / "tunnel/in.tunnel", dict(case, out=out, contact=contact, walls="mesh"), np=NP, cwd=out)
         ran_on(contact, text, "tunnel")
         first[contact] = out
     dirs = [first[c] for c in PATHS]
@@ -119,7 +129,7 @@ def tunnel():
         out = workdir(f"resume_{contact}")
         shutil.copy(first["stock"] / "resume.in", out / "resume.in")
         _, text = run(DECKS / "tunnel/in.tunnel",
-                      dict(case, out=out, contact=contact, resume=1,
+                      dict(case, out=out, contact=contact, walls="mesh", resume=1,
                            restart_file=first["stock"] / "tunnel_end.restart", milestones=[0.6]), np=NP, cwd=out)
         ran_on(contact, text, "tunnel resumed")
         second[contact] = out
@@ -127,6 +137,30 @@ def tunnel():
                                             "tunnel_end.restart"], "resumed 0.45 -> 0.6 m from a stock restart")
     for d in list(first.values()) + list(second.values()):
         shutil.rmtree(d)
+
+
+def walls():
+    case = tiny_drive()
+    skin = 0.0015  # decks/common/slab.in
+    runs = {}
+    for name, extra in (("mesh", {"walls": "mesh"}), ("mesh, skin x1.1", {"walls": "mesh", "skin": 1.1 * skin}),
+                        ("planes", {"walls": "planes"})):
+        out = workdir("walls")
+        run(DECKS / "tunnel/in.tunnel", dict(case, out=out, **extra), np=NP, cwd=out)
+        runs[name] = history(out)
+        shutil.rmtree(out)
+    for name, rows in runs.items():
+        bad = sum(1 for r in rows if r["accounted"] != r["initial"])
+        check(bad == 0, f"rows where present + removed != initial (container {name})", 0, bad)
+
+    def parting(a, b):
+        return max(abs(x[k] - y[k]) for x, y in zip(a, b) for k in ("ax", "az", "bx", "bz", "cx", "cz"))
+    floor = parting(runs["mesh"], runs["mesh, skin x1.1"])
+    got = parting(runs["mesh"], runs["planes"])
+    check(len(runs["planes"]) == len(runs["mesh"]), "history rows, planes against meshes", len(runs["mesh"]),
+          len(runs["planes"]))
+    check(got <= 3 * floor + 1e-9, "largest A/B/C difference [m], container planes against meshes",
+          f"<= 3 x the skin floor {floor:.3g} + 1e-9", f"{got:.3g}")
 
 
 def shear():
@@ -158,4 +192,4 @@ def slump():
 
 
 if __name__ == "__main__":
-    {"tunnel": tunnel, "shear": shear, "slump": slump}[MODE]()
+    {"tunnel": tunnel, "walls": walls, "shear": shear, "slump": slump}[MODE]()
