@@ -17,6 +17,10 @@ kn 1.5e8 N/m).  Beyond 2 ranks nothing was measured here: the N-core line
 assumes the 2-rank efficiency holds (stated in the table), an upper bound on
 speed for a 2D slab whose ranks exchange one boundary each.
 
+--contact-path CSV (bench/contact_path.py's table) replaces --ladders and
+--ranks / --peers: the tunnel scene's rate on 1 rank and its 1 -> 2 rank
+speed-up, for the stock and the fast contact path, each projected.
+
 --ground-log LOG (the log.ground of a small or tiny ground, with --ground-scene)
 adds the paper-scale ground: its particle-steps scaled by (size_scale /
 lambda)^3 (particles by (size_scale / lambda)^2; steps by size_scale / lambda:
@@ -98,8 +102,9 @@ def ground_projection(log, scene, eff, cores):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--ladders", type=pathlib.Path, required=True, help="--out folder of the tunnel ladders")
+    ap.add_argument("--ladders", type=pathlib.Path, help="--out folder of the tunnel ladders")
     src = ap.add_mutually_exclusive_group(required=True)
+    src.add_argument("--contact-path", type=pathlib.Path, help="contact_path.csv of bench/contact_path.py")
     src.add_argument("--ranks", type=pathlib.Path, help="CSV of a tunnel ranks ladder (error_vs_time.py --lever ranks)")
     src.add_argument("--peers", type=pathlib.Path, help="peers.csv of bench/peers/peers.py")
     ap.add_argument("--settings", nargs="+", required=True, help="NAME:dt_frac=X,rate=Y (rate x 0.1 m/s)")
@@ -108,14 +113,51 @@ def main(argv=None):
     ap.add_argument("--ground-log", type=pathlib.Path, help="log.ground of a smaller scene's ground")
     ap.add_argument("--ground-scene", default="small", choices=["small", "tiny"], help="the scene of --ground-log")
     a = ap.parse_args(argv)
-    logs = sorted(a.ladders.glob("tunnel_*_seed1/log.lammps"))
-    logs = [f for f in logs if "ranks_2" not in str(f) and "rho_" not in str(f) and "kn_" not in str(f)]
-    if not logs:
-        sys.exit(f"project_paper.py: no tunnel ladder logs in {a.ladders} (bench/error_vs_time.py --scene tunnel)")
-    per_rank = rate_per_rank(logs)
-    eff_file = a.ranks or a.peers
-    eff = efficiency_from_ranks(a.ranks) if a.ranks else efficiency_from_peers(a.peers)
-    eff_source = "tunnel ranks ladder" if a.ranks else "peers scenes"
+    if a.contact_path:
+        sources = contact_path_rates(a.contact_path)
+        eff_file = a.contact_path
+    else:
+        if not a.ladders:
+            sys.exit("project_paper.py: --ladders is needed with --ranks or --peers")
+        logs = sorted(a.ladders.glob("tunnel_*_seed1/log.lammps"))
+        logs = [f for f in logs if "ranks_2" not in str(f) and "rho_" not in str(f) and "kn_" not in str(f)]
+        if not logs:
+            sys.exit(f"project_paper.py: no tunnel ladder logs in {a.ladders} (bench/error_vs_time.py --scene tunnel)")
+        eff_file = a.ranks or a.peers
+        eff = efficiency_from_ranks(a.ranks) if a.ranks else efficiency_from_peers(a.peers)
+        eff_source = "tunnel ranks ladder" if a.ranks else "peers scenes"
+        sources = [("", rate_per_rank(logs), eff, eff_source, f"{len(logs)} logs")]
+    rows = []
+    for label, per_rank, eff, eff_source, what in sources:
+        rows += projection_rows(a, label, per_rank, eff, eff_source)
+        print(f"tunnel scene{label}: {per_rank / 1e6:.2f} M particle-steps/s per rank ({what}), "
+              f"2-rank efficiency {eff:.2f} ({eff_source}, {eff_file})")
+    write_projection(a, rows, eff_file)
+    if a.ground_log:
+        eff = sources[-1][2]
+        ground_rows = ground_projection(a.ground_log, a.ground_scene, eff, map(int, a.cores.split(",")))
+        print("| paper-scale ground | cores | hours |\n|---|---|---|")
+        for cores, hours in ground_rows:
+            print(f"| {a.ground_scene} ground's log scaled | {cores} | {hours:.1f} |")
+
+
+def contact_path_rates(path):
+    """(label, rate per rank, 2-rank efficiency, source, note) for each path of
+    bench/contact_path.py's tunnel rows."""
+    with open(path) as f:
+        rows = [r for r in csv.DictReader(f) if r["scene"] == "tunnel"]
+    by_ranks = {int(r["ranks"]): r for r in rows}
+    if 1 not in by_ranks or 2 not in by_ranks:
+        sys.exit(f"project_paper.py: --contact-path {path} needs tunnel rows for 1 and 2 ranks")
+    out = []
+    for p in ("stock", "fast"):
+        rate1 = float(by_ranks[1][f"{p}_Mps"]) * 1e6
+        eff = float(by_ranks[2][f"{p}_Mps"]) * 1e6 / rate1 / 2
+        out.append((f" ({p} path)", rate1, eff, "tunnel, contact_path.py", f"{by_ranks[1]['particles']} particles"))
+    return out
+
+
+def projection_rows(a, label, per_rank, eff, eff_source):
     m_min = PAPER["rho"] * math.pi * (PAPER["dmin"] / 2) ** 2
     rows = []
     for spec in a.settings:
@@ -127,25 +169,22 @@ def main(argv=None):
         for cores in map(int, a.cores.split(",")):
             e = 1.0 if cores == 1 else eff
             seconds = work / (per_rank * cores * e)
-            rows.append((name, s["dt_frac"], s["rate"], f"{steps:.3g}", f"{work:.3g}", cores, f"{e:.2f}",
+            rows.append((name + label, s["dt_frac"], s["rate"], f"{steps:.3g}", f"{work:.3g}", cores, f"{e:.2f}",
                          f"{seconds / 3600:.1f}", f"{PAPER['cases'] * seconds / 3600:.1f}",
                          f"measured, {eff_source}" if cores <= 2 else "assumed = 2-rank efficiency"))
+    return rows
+
+
+def write_projection(a, rows, eff_file):
     out = a.out or eff_file.parent / "paper_projection.csv"
     head = ["setting", "dt_frac", "rate", "steps_per_case", "particle_steps_per_case", "cores", "efficiency",
             "hours_per_case", "hours_four_cases", "efficiency_source"]
     epb_post.write_csv(out, head, rows)
-    print(f"tunnel scene: {per_rank / 1e6:.2f} M particle-steps/s per rank ({len(logs)} logs), "
-          f"2-rank efficiency {eff:.2f} ({eff_source}, {eff_file})")
     print("| setting | dt_frac | rate | steps per case | cores | efficiency | hours per case | hours, four cases |")
     print("|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[5]} | {r[6]} ({r[9]}) | {r[7]} | {r[8]} |")
     print(f"wrote {out}")
-    if a.ground_log:
-        ground_rows = ground_projection(a.ground_log, a.ground_scene, eff, map(int, a.cores.split(",")))
-        print("| paper-scale ground | cores | hours |\n|---|---|---|")
-        for cores, hours in ground_rows:
-            print(f"| {a.ground_scene} ground's log scaled | {cores} | {hours:.1f} |")
 
 
 if __name__ == "__main__":

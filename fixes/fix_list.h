@@ -7,3 +7,4 @@
 #include "fix_timestep_guard.h"
 #include "fix_tunnel_advance.h"
 #include "fix_shear_platen.h"
+#include "fix_nve_disc2d.h"
