@@ -24,6 +24,8 @@ epb_test(zone_membership_np2 test_zone.py 2 300)
 epb_test(contact_path_shear_np1 test_contact_path.py 1 600 shear)
 epb_test(contact_path_shear_np2 test_contact_path.py 2 600 shear)
 epb_test(contact_path_slump_np1 test_contact_path.py 1 600 slump)
+epb_test(contact_path_errors_np1 test_contact_path.py 1 300 errors)
+epb_test(contact_path_errors_np2 test_contact_path.py 2 300 errors)
 
 # Stability suite (issue 7): closed elastic system, stiff springs, extremes.
 epb_test(stability_energy_np1 test_stability.py 1 600 energy)

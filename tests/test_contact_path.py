@@ -21,13 +21,15 @@ stock one (LIGGGHTS's pair gran, -var contact stock), on the decks users run:
           shear.csv and the specimen identical
   slump   a small slump (frictionless and frictional walls, friction 0.3):
           slump.csv and the final heap identical
+  errors  what the fast path refuses, each in one line naming the style or
+          deck, the argument and the value
 
 Both paths run with the container as meshes in the tunnel comparison (the
 walls mode compares the walls).  The kernel computes the stock model's arithmetic in the stock order, so the
 paths are expected to agree to the last bit, not only within a tolerance; a
 difference is reported with its largest relative size.
 
-  test_contact_path.py {tunnel|walls|shear|slump} --np N [--ground DIR]
+  test_contact_path.py {tunnel|walls|shear|slump|errors} --np N [--ground DIR]
 """
 import filecmp
 import pathlib
@@ -191,5 +193,23 @@ def slump():
         shutil.rmtree(d)
 
 
+def errors():
+    one_disc = DECKS.parent / "tests/decks/bad_fix.in"
+    cases = [
+        ({"fixline": "pair_style gran/disc2d model hooke/stiffness"},
+         "pair gran/disc2d: takes no arguments (its law is fixed: hooke/stiffness, tangential history, "
+         "absolute damping), got 'model'"),
+        ({"fixline": "unfix slab"}, "pair gran/disc2d: needs fix slab2d on group all (it computes forces in x-z only)"),
+        ({"fixline": "unfix slab", "contact": "stock", "integrator": "nve/disc2d"},
+         "fix nve/disc2d integrate: needs fix slab2d on the same group (or all)"),
+        ({"fixline": "print ok", "contact": "gpu"}, "deck slab: 'contact' must be fast|stock, got 'gpu'"),
+    ]
+    for variables, message in cases:
+        rc, text = run(one_disc, variables, np=NP, expect_ok=False)
+        lines = [l for l in text.splitlines() if l.startswith("ERROR")]
+        check(rc != 0 and lines and message in lines[0], f"refusal of {variables}", f"ERROR: {message}",
+              lines[0] if lines else f"exit {rc}, no ERROR line")
+
+
 if __name__ == "__main__":
-    {"tunnel": tunnel, "walls": walls, "shear": shear, "slump": slump}[MODE]()
+    {"tunnel": tunnel, "walls": walls, "shear": shear, "slump": slump, "errors": errors}[MODE]()
