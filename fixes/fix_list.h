@@ -8,3 +8,4 @@
 #include "fix_tunnel_advance.h"
 #include "fix_shear_platen.h"
 #include "fix_local_damping.h"
+#include "fix_nve_disc2d.h"

@@ -1,0 +1,215 @@
+#!/usr/bin/env python3
+"""The fast contact path (pair gran/disc2d, -var contact fast) against the
+stock one (LIGGGHTS's pair gran, -var contact stock), on the decks users run:
+
+  tunnel  the tiny tunnel drive from 0.3 to 0.45 m (soil, conditioned soil,
+          container and machine contacts, sliding and sticking; deletion by
+          chamber_delete, type switches by region_friction, re-neighbouring,
+          and on 2 ranks migration and ghost pairs) on both paths: every
+          history row and every output file identical, the end restart file
+          (positions, velocities, spins, contact history) byte for byte up to
+          the sign of zeros; then
+          the stock path's 0.45 m restart driven on to 0.6 m by both paths
+          (the contact history read back from a restart the other path
+          wrote): again identical
+  walls   the container as plane walls against meshes (the fast path's
+          default against the reference), on the same drive: the A/B/C
+          histories part no more than the reference parts from itself at
+          another neighbour skin (round-off growing in a chaotic flow), and
+          the bookkeeping is exact on both
+  shear   a short simple shear (frictional soil on a rough platen, servo):
+          shear.csv and the specimen identical
+  slump   a small slump (frictionless and frictional walls, friction 0.3):
+          slump.csv and the final heap identical
+  errors  what the fast path refuses, each in one line naming the style or
+          deck, the argument and the value
+
+Both paths run with the container as meshes in the tunnel comparison (the
+walls mode compares the walls).  The kernel computes the stock model's arithmetic in the stock order, so the
+paths are expected to agree to the last bit, not only within a tolerance; a
+difference is reported with its largest relative size.
+
+  test_contact_path.py {tunnel|walls|shear|slump|errors} --np N [--ground DIR]
+"""
+import filecmp
+import pathlib
+import shutil
+import sys
+
+from epb_testlib import DECKS, check, history, main_np, run, workdir
+
+NP = main_np()
+MODE = sys.argv[1]
+PATHS = ("stock", "fast")
+
+
+def numbers(path):
+    """Every number of a text output, in order (for the size of a difference)."""
+    out = []
+    for word in pathlib.Path(path).read_text().split():
+        try:
+            out.append(float(word.strip(",")))
+        except ValueError:
+            for part in word.split(","):
+                try:
+                    out.append(float(part))
+                except ValueError:
+                    pass
+    return out
+
+
+def largest_relative_difference(a, b):
+    na, nb = numbers(a), numbers(b)
+    if len(na) != len(nb):
+        return f"{len(na)} against {len(nb)} numbers"
+    worst = max((abs(x - y) / max(abs(x), abs(y), 1e-300) for x, y in zip(na, nb)), default=0.0)
+    return f"largest relative difference {worst:.3g}"
+
+
+def signed_zeros_only(a, b):
+    """Whether two binary files differ only in the sign of zeros: the stock
+    model adds terms that are zero on the slab (the y components), which can
+    leave a -0.0 where the fast path keeps +0.0 (an 8-byte word of zeros
+    whose top byte is 0x80; equal as numbers)."""
+    x, y = a.read_bytes(), b.read_bytes()
+    if len(x) != len(y):
+        return False, f"{len(x)} against {len(y)} bytes"
+    diffs = [k for k in range(len(x)) if x[k] != y[k]]
+    for k in diffs:
+        word_x, word_y = x[k - 7:k + 1], y[k - 7:k + 1]
+        if not ({x[k], y[k]} == {0x00, 0x80} and word_x[:7] == bytes(7) and word_y[:7] == bytes(7)):
+            return False, f"byte {k} differs ({x[k]:#x} against {y[k]:#x})"
+    return True, f"identical up to {len(diffs)} signed zeros"
+
+
+KERNEL_LINE = "pair gran/disc2d: disc contact kernel"
+
+
+def ran_on(contact, text, what):
+    """The run's log says which pair computed it: the kernel announces itself."""
+    used = KERNEL_LINE in text
+    check(used == (contact == "fast"), f"disc kernel announced in the {contact} run ({what})",
+          contact == "fast", used)
+
+
+def same_files(dirs, names, what):
+    for name in names:
+        a, b = (d / name for d in dirs)
+        check(a.exists() and b.exists(), f"{name} written on both paths ({what})", "both", f"{a.exists()}, {b.exists()}")
+        if name.endswith(".restart"):
+            same, detail = signed_zeros_only(a, b)
+        else:
+            same = filecmp.cmp(a, b, shallow=False)
+            detail = "identical" if same else largest_relative_difference(a, b)
+        check(same, f"{name}, stock against fast path ({what}, {NP} rank(s))", "identical", detail)
+
+
+def tiny_drive():
+    ground = pathlib.Path(sys.argv[sys.argv.index("--ground") + 1]).resolve()
+    return {"scene": "tiny", "ground": ground, "speed": 0.4, "chamber_length": 0.25, "openings": 1,
+            "milestones": [0.45], "last_milestone": 0.6, "mu_cond": 0.1, "python": sys.executable,
+            "progress": 100000}
+
+
+def tunnel():
+    case = tiny_drive()
+    first = {}
+    for contact in PATHS:
+        out = workdir(f"path_{contact}")
+        _, text = run(DECKS / "tunnel/in.tunnel", dict(case, out=out, contact=contact, walls="mesh"), np=NP, cwd=out)
+        ran_on(contact, text, "tunnel")
+        first[contact] = out
+    dirs = [first[c] for c in PATHS]
+    rows = history(dirs[0])
+    check(rows[-1]["particles"] < rows[-1]["initial"], "particles excavated in the drive", "> 0",
+          rows[-1]["initial"] - rows[-1]["particles"])
+    same_files(dirs, ["history.csv", "field_0.45.dump", "contacts_0.45.dump", "tunnel_end.restart"], "0.3 -> 0.45 m")
+
+    # the stock path's restart, driven on by each path
+    second = {}
+    for contact in PATHS:
+        out = workdir(f"resume_{contact}")
+        shutil.copy(first["stock"] / "resume.in", out / "resume.in")
+        _, text = run(DECKS / "tunnel/in.tunnel",
+                      dict(case, out=out, contact=contact, walls="mesh", resume=1,
+                           restart_file=first["stock"] / "tunnel_end.restart", milestones=[0.6]), np=NP, cwd=out)
+        ran_on(contact, text, "tunnel resumed")
+        second[contact] = out
+    same_files([second[c] for c in PATHS], ["history.csv", "field_0.6.dump", "contacts_0.6.dump",
+                                            "tunnel_end.restart"], "resumed 0.45 -> 0.6 m from a stock restart")
+    for d in list(first.values()) + list(second.values()):
+        shutil.rmtree(d)
+
+
+def walls():
+    case = tiny_drive()
+    skin = 0.0015  # decks/common/slab.in
+    runs = {}
+    for name, extra in (("mesh", {"walls": "mesh"}), ("mesh, skin x1.1", {"walls": "mesh", "skin": 1.1 * skin}),
+                        ("planes", {"walls": "planes"})):
+        out = workdir("walls")
+        run(DECKS / "tunnel/in.tunnel", dict(case, out=out, **extra), np=NP, cwd=out)
+        runs[name] = history(out)
+        shutil.rmtree(out)
+    for name, rows in runs.items():
+        bad = sum(1 for r in rows if r["accounted"] != r["initial"])
+        check(bad == 0, f"rows where present + removed != initial (container {name})", 0, bad)
+
+    def parting(a, b):
+        return max(abs(x[k] - y[k]) for x, y in zip(a, b) for k in ("ax", "az", "bx", "bz", "cx", "cz"))
+    floor = parting(runs["mesh"], runs["mesh, skin x1.1"])
+    got = parting(runs["mesh"], runs["planes"])
+    check(len(runs["planes"]) == len(runs["mesh"]), "history rows, planes against meshes", len(runs["mesh"]),
+          len(runs["planes"]))
+    check(got <= 3 * floor + 1e-9, "largest A/B/C difference [m], container planes against meshes",
+          f"<= 3 x the skin floor {floor:.3g} + 1e-9", f"{got:.3g}")
+
+
+def shear():
+    outs = []
+    for contact in PATHS:
+        out = workdir(f"shear_{contact}")
+        _, text = run(DECKS / "shear/in.shear", {"out": out, "contact": contact, "mu_soil": 0.5, "width": 0.1,
+                                                "height": 0.05, "shear_strain": 0.03, "gain": 0.5,
+                                                "python": sys.executable}, np=NP, cwd=out)
+        ran_on(contact, text, "shear")
+        outs.append(out)
+    same_files(outs, ["specimen.dump", "shear.csv"], "simple shear")
+    for d in outs:
+        shutil.rmtree(d)
+
+
+def slump():
+    outs = []
+    for contact in PATHS:
+        out = workdir(f"slump_{contact}")
+        _, text = run(DECKS / "slump/in.slump", {"out": out, "contact": contact, "mu_soil": 0.3, "col_width": 0.04,
+                                                "col_height": 0.06, "floor": 0.2, "lift_speed": 0.5,
+                                                "python": sys.executable}, np=NP, cwd=out)
+        ran_on(contact, text, "slump")
+        outs.append(out)
+    same_files(outs, ["slump.csv", "slump.dump"], "slump")
+    for d in outs:
+        shutil.rmtree(d)
+
+
+def errors():
+    one_disc = DECKS.parent / "tests/decks/bad_fix.in"
+    cases = [
+        ({"fixline": "pair_style gran/disc2d model hooke/stiffness"},
+         "pair gran/disc2d: takes no arguments (its law is fixed: hooke/stiffness, tangential history, "
+         "absolute damping), got 'model'"),
+        ({"fixline": "unfix slab"}, "pair gran/disc2d: needs fix slab2d on group all (it computes forces in x-z only)"),
+        ({"fixline": "unfix slab", "contact": "stock", "integrator": "nve/disc2d"},
+         "fix nve/disc2d integrate: needs fix slab2d on the same group (or all)"),
+        ({"fixline": "print ok", "contact": "gpu"}, "deck slab: 'contact' must be fast|stock, got 'gpu'"),
+    ]
+    for variables, message in cases:
+        rc, text = run(one_disc, variables, np=NP, expect_ok=False)
+        lines = [l for l in text.splitlines() if l.startswith("ERROR")]
+        check(rc != 0 and lines and message in lines[0], f"refusal of {variables}", f"ERROR: {message}",
+              lines[0] if lines else f"exit {rc}, no ERROR line")
+
+
+if __name__ == "__main__":
+    {"tunnel": tunnel, "walls": walls, "shear": shear, "slump": slump, "errors": errors}[MODE]()
