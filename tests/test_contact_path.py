@@ -39,7 +39,8 @@ import sys
 from epb_testlib import DECKS, check, history, main_np, run, workdir
 
 NP = main_np()
-MODE = sys.argv[1]
+MODES = ("tunnel", "walls", "shear", "slump", "errors")
+MODE = next((a for a in sys.argv[1:] if a in MODES), None)
 PATHS = ("stock", "fast")
 
 
@@ -212,4 +213,6 @@ def errors():
 
 
 if __name__ == "__main__":
+    if MODE is None:
+        sys.exit(f"test_contact_path.py: give a mode, one of {', '.join(MODES)}")
     {"tunnel": tunnel, "walls": walls, "shear": shear, "slump": slump, "errors": errors}[MODE]()
