@@ -51,7 +51,9 @@ def main():
                 bad.append(f"{r['id']}: not measured without a reason")
         else:
             cells = [c.split(":", 1)[1].strip() for c in r["values"].split(";") if ":" in c]
-            want = 4 if r["id"] not in ("S4", "S5", "S6") else 2
+            # S4-S6 compare two frictions; A1's rule reads friction 0.3 and 0.1
+            # (its ratio is undefined for a case where nothing settles)
+            want = 4 if r["id"] not in ("S4", "S5", "S6", "A1") else 2
             numbers = [c.split()[0] for c in cells]
             finite = [n for n in numbers if _finite(n)]
             if len(finite) < want:
