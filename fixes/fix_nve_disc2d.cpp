@@ -53,38 +53,38 @@ void FixNveDisc2d::reset_dt() {
   dtf_ = 0.5 * update->dt * force->ftm2v;
 }
 
+namespace {
+
+// Half a step of velocity and spin for particle i (nve/sphere's kick).
+inline void kick(double dtf, double dtfrotate, int i, double **v, double **f, double **omega, double **torque,
+                 const double *radius, const double *rmass) {
+  const double dtfm = dtf / (rmass[i] * 1.0);
+  v[i][0] += dtfm * f[i][0];
+  v[i][2] += dtfm * f[i][2];
+  const double dtirotate = dtfrotate / (radius[i] * radius[i] * rmass[i]);
+  omega[i][1] += dtirotate * torque[i][1];
+}
+
+}  // namespace
+
 void FixNveDisc2d::initial_integrate(int /*vflag*/) {
-  double **x = atom->x, **v = atom->v, **f = atom->f;
-  double **omega = atom->omega, **torque = atom->torque;
-  const double *radius = atom->radius, *rmass = atom->rmass;
+  double **x = atom->x, **v = atom->v;
   const int *mask = atom->mask;
   const int nlocal = igroup == atom->firstgroup ? atom->nfirst : atom->nlocal;
   const double dtfrotate = dtf_ / SPHERE_INERTIA;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    const double dtfm = dtf_ / (rmass[i] * 1.0);
-    v[i][0] += dtfm * f[i][0];
-    v[i][2] += dtfm * f[i][2];
+    kick(dtf_, dtfrotate, i, v, atom->f, atom->omega, atom->torque, atom->radius, atom->rmass);
     x[i][0] += dtv_ * v[i][0];
     x[i][2] += dtv_ * v[i][2];
-    const double dtirotate = dtfrotate / (radius[i] * radius[i] * rmass[i]);
-    omega[i][1] += dtirotate * torque[i][1];
   }
 }
 
 void FixNveDisc2d::final_integrate() {
-  double **v = atom->v, **f = atom->f;
-  double **omega = atom->omega, **torque = atom->torque;
-  const double *radius = atom->radius, *rmass = atom->rmass;
   const int *mask = atom->mask;
   const int nlocal = igroup == atom->firstgroup ? atom->nfirst : atom->nlocal;
   const double dtfrotate = dtf_ / SPHERE_INERTIA;
-  for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
-    const double dtfm = dtf_ / (rmass[i] * 1.0);
-    v[i][0] += dtfm * f[i][0];
-    v[i][2] += dtfm * f[i][2];
-    const double dtirotate = dtfrotate / (radius[i] * radius[i] * rmass[i]);
-    omega[i][1] += dtirotate * torque[i][1];
-  }
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & groupbit)
+      kick(dtf_, dtfrotate, i, atom->v, atom->f, atom->omega, atom->torque, atom->radius, atom->rmass);
 }

@@ -166,32 +166,27 @@ def walls():
           f"<= 3 x the skin floor {floor:.3g} + 1e-9", f"{got:.3g}")
 
 
-def shear():
+def both_paths(deck, variables, files, what):
+    """Run `deck` on each path and compare the files it writes."""
     outs = []
     for contact in PATHS:
-        out = workdir(f"shear_{contact}")
-        _, text = run(DECKS / "shear/in.shear", {"out": out, "contact": contact, "mu_soil": 0.5, "width": 0.1,
-                                                "height": 0.05, "shear_strain": 0.03, "gain": 0.5,
-                                                "python": sys.executable}, np=NP, cwd=out)
-        ran_on(contact, text, "shear")
+        out = workdir(f"{what}_{contact}")
+        _, text = run(DECKS / deck, dict(variables, out=out, contact=contact, python=sys.executable), np=NP, cwd=out)
+        ran_on(contact, text, what)
         outs.append(out)
-    same_files(outs, ["specimen.dump", "shear.csv"], "simple shear")
+    same_files(outs, files, what)
     for d in outs:
         shutil.rmtree(d)
+
+
+def shear():
+    both_paths("shear/in.shear", {"mu_soil": 0.5, "width": 0.1, "height": 0.05, "shear_strain": 0.03, "gain": 0.5},
+               ["specimen.dump", "shear.csv"], "shear")
 
 
 def slump():
-    outs = []
-    for contact in PATHS:
-        out = workdir(f"slump_{contact}")
-        _, text = run(DECKS / "slump/in.slump", {"out": out, "contact": contact, "mu_soil": 0.3, "col_width": 0.04,
-                                                "col_height": 0.06, "floor": 0.2, "lift_speed": 0.5,
-                                                "python": sys.executable}, np=NP, cwd=out)
-        ran_on(contact, text, "slump")
-        outs.append(out)
-    same_files(outs, ["slump.csv", "slump.dump"], "slump")
-    for d in outs:
-        shutil.rmtree(d)
+    both_paths("slump/in.slump", {"mu_soil": 0.3, "col_width": 0.04, "col_height": 0.06, "floor": 0.2,
+                                  "lift_speed": 0.5}, ["slump.csv", "slump.dump"], "slump")
 
 
 def errors():
