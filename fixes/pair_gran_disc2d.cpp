@@ -60,7 +60,7 @@ const int TOUCH_FLAGS = LIGGGHTS::ContactModels::CONTACT_NORMAL_MODEL |
 
 }  // namespace
 
-PairGranDisc2d::PairGranDisc2d(LAMMPS *lmp) : PairGranProxy(lmp), ntypes_row_(0) {}
+PairGranDisc2d::PairGranDisc2d(LAMMPS *lmp) : PairGranProxy(lmp), ntypes_row_(0), announced_(false) {}
 
 void PairGranDisc2d::settings(int narg, char **arg) {
   if (narg != 0)
@@ -81,7 +81,8 @@ void PairGranDisc2d::init_granular() {
   PairGranProxy::init_granular();
   require_supported_setup();
   load_type_pair_matrices();
-  if (comm->me == 0) {
+  if (comm->me == 0 && !announced_) {
+    announced_ = true;  // once: decks run many short runs (settling loops)
     const char *line = "pair gran/disc2d: disc contact kernel on the slab (x-z forces, torque about y)\n";
     if (screen) fputs(line, screen);
     if (logfile) fputs(line, logfile);

@@ -34,6 +34,7 @@ class PairGranDisc2d : public PairGranProxy {
 
   // per type pair, row-major over [itype * ntypes_row + jtype], types from 1
   int ntypes_row_;
+  bool announced_;  // the kernel's one line in the log, printed at the first init
   std::vector<double> kn_, kt_, gamman_, gammat_, friction_;
 };
 
