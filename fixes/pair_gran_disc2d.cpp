@@ -55,8 +55,8 @@ char STOCK_MODEL_ARGS[][20] = {"model", "hooke/stiffness", "tangential", "histor
 
 // The contact-flag bits the stock model sets on a touching pair; fix
 // contacthistory keeps the history of every flagged pair at re-neighbouring.
-const int TOUCH_FLAGS = LIGGGHTS::ContactModels::CONTACT_NORMAL_MODEL |
-                        LIGGGHTS::ContactModels::CONTACT_TANGENTIAL_MODEL;
+const int TOUCH_FLAGS =
+    LIGGGHTS::ContactModels::CONTACT_NORMAL_MODEL | LIGGGHTS::ContactModels::CONTACT_TANGENTIAL_MODEL;
 
 }  // namespace
 
@@ -65,7 +65,8 @@ PairGranDisc2d::PairGranDisc2d(LAMMPS *lmp) : PairGranProxy(lmp), ntypes_row_(0)
 void PairGranDisc2d::settings(int narg, char **arg) {
   if (narg != 0)
     fail(error, std::string("takes no arguments (its law is fixed: hooke/stiffness, tangential history, "
-                            "absolute damping), got '") + arg[0] + "'");
+                            "absolute damping), got '") +
+                    arg[0] + "'");
   char *args[6];
   for (int k = 0; k < 6; k++) args[k] = STOCK_MODEL_ARGS[k];
   PairGranProxy::settings(6, args);
@@ -99,13 +100,16 @@ void PairGranDisc2d::require_supported_setup() {
     fail(error, "needs neigh_modify contact_distance_factor 1 (no forces at a distance)");
   // fix rigid and fix freeze change only the pair's effective mass, which
   // absolute damping does not use: both are fine here.
-  if (store_contact_forces_ || store_contact_forces_stress_ || store_multicontact_data_ || fix_sum_normal_force_)
+  if (store_contact_forces_ || store_contact_forces_stress_ || store_multicontact_data_ ||
+      fix_sum_normal_force_)
     fail(error, "does not store per-contact forces (use compute pair/gran/local)");
   if (energytrack_enable) fail(error, "does not track contact energies");
-  if (dnum() != 3) fail(error, "contact history of 3 values expected (a fix adds history), got " + std::to_string(dnum()));
+  if (dnum() != 3)
+    fail(error, "contact history of 3 values expected (a fix adds history), got " + std::to_string(dnum()));
   static const char *const unsupported[] = {"relax/contacts", "insert/stream/predefined", nullptr};
   for (int k = 0; unsupported[k]; k++)
-    if (modify->n_fixes_style(unsupported[k]) > 0) fail(error, std::string("does not handle fix ") + unsupported[k]);
+    if (modify->n_fixes_style(unsupported[k]) > 0)
+      fail(error, std::string("does not handle fix ") + unsupported[k]);
   // The dropped y terms are zero only on the slab.
   bool slab_on_all = false;
   for (int i = 0; i < modify->nfix; i++)

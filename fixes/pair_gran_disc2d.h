@@ -2,11 +2,13 @@
 // damping, tangential history with the Coulomb limit) for spheres on y = 0,
 // in a loop written for that case alone.  See doc/pair_gran_disc2d.md.
 
+// clang-format off
 #ifdef PAIR_CLASS
 
-PairStyle(gran/disc2d, PairGranDisc2d)
+PairStyle(gran/disc2d,PairGranDisc2d)
 
 #else
+// clang-format on
 
 #ifndef EPB_PAIR_GRAN_DISC2D_H
 #define EPB_PAIR_GRAN_DISC2D_H
