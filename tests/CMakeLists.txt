@@ -58,27 +58,22 @@ set_tests_properties(ground_tiny_np2 PROPERTIES FIXTURES_SETUP tiny_ground)
 # that it stays short; such a ground is looser (doc/ground.md).
 epb_test(ground_tiny_damped_np2 test_ground.py 2 600 --out ${CMAKE_BINARY_DIR}/test_ground_damped
          --var local_damping=0.7 --var t_check=0.005 --var v_compact=0.5 --e-tol 0.02)
-foreach(mode_np invariants:1 invariants:2 ranks:1 restart:1 restart:2 restart_pressure:1 pressure:1 pressure:2
-                extend:1 extend:2 lining:1 lining:2 refusals:1)
-  string(REPLACE ":" ";" parts ${mode_np})
-  list(GET parts 0 mode)
-  list(GET parts 1 np)
-  add_test(NAME tunnel_${mode}_np${np}
-           COMMAND ${EPB_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_tunnel.py ${mode} --np ${np}
-                   --ground ${EPB_TEST_GROUND})
-  set_tests_properties(tunnel_${mode}_np${np} PROPERTIES ENVIRONMENT "${EPB_TEST_ENV}" TIMEOUT 900
-                       PROCESSORS ${np} FIXTURES_REQUIRED tiny_ground)
-endforeach()
-foreach(mode_np tunnel:1 tunnel:2 walls:1)
-  string(REPLACE ":" ";" parts ${mode_np})
-  list(GET parts 0 mode)
-  list(GET parts 1 np)
-  add_test(NAME contact_path_${mode}_np${np}
-           COMMAND ${EPB_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_contact_path.py ${mode} --np ${np}
-                   --ground ${EPB_TEST_GROUND})
-  set_tests_properties(contact_path_${mode}_np${np} PROPERTIES ENVIRONMENT "${EPB_TEST_ENV}" TIMEOUT 900
-                       PROCESSORS ${np} FIXTURES_REQUIRED tiny_ground)
-endforeach()
+# script's modes on the tiny ground: one test per MODE:NP, named PREFIX_MODE_npNP
+function(epb_ground_tests prefix script)
+  foreach(mode_np ${ARGN})
+    string(REPLACE ":" ";" parts ${mode_np})
+    list(GET parts 0 mode)
+    list(GET parts 1 np)
+    add_test(NAME ${prefix}_${mode}_np${np}
+             COMMAND ${EPB_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${mode} --np ${np}
+                     --ground ${EPB_TEST_GROUND})
+    set_tests_properties(${prefix}_${mode}_np${np} PROPERTIES ENVIRONMENT "${EPB_TEST_ENV}" TIMEOUT 900
+                         PROCESSORS ${np} FIXTURES_REQUIRED tiny_ground)
+  endforeach()
+endfunction()
+epb_ground_tests(tunnel test_tunnel.py invariants:1 invariants:2 ranks:1 restart:1 restart:2 restart_pressure:1
+                 pressure:1 pressure:2 extend:1 extend:2 lining:1 lining:2 refusals:1)
+epb_ground_tests(contact_path test_contact_path.py tunnel:1 tunnel:2 walls:1)
 add_test(NAME stability_stiff_np1
          COMMAND ${EPB_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_stability.py stiff --np 1
                  --ground ${EPB_TEST_GROUND})
