@@ -9,3 +9,4 @@
 #include "fix_shear_platen.h"
 #include "fix_local_damping.h"
 #include "fix_nve_disc2d.h"
+#include "fix_far_field_sleep.h"

@@ -33,6 +33,7 @@ class FixRegionFriction : public Fix {
   double compute_vector(int) override;
 
   bool in_zone(double x, double z) const;
+  double cap_depth() const { return cap_depth_; }  // [m] the cap's reach ahead of the face
 
  private:
   double self_seconds_ = 0.0;  // [s] wall time in this fix's callbacks (last vector element)

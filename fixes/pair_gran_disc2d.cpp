@@ -30,6 +30,7 @@
 #include "error.h"
 #include "fix.h"
 #include "fix_contact_history.h"
+#include "fix_far_field_sleep.h"
 #include "fix_property_global.h"
 #include "force.h"
 #include "group.h"
@@ -60,7 +61,7 @@ const int TOUCH_FLAGS =
 
 }  // namespace
 
-PairGranDisc2d::PairGranDisc2d(LAMMPS *lmp) : PairGranProxy(lmp), ntypes_row_(0), announced_(false) {}
+PairGranDisc2d::PairGranDisc2d(LAMMPS *lmp) : PairGranProxy(lmp), ntypes_row_(0), announced_(false), sleep_(nullptr) {}
 
 void PairGranDisc2d::settings(int narg, char **arg) {
   if (narg != 0)
@@ -82,6 +83,7 @@ void PairGranDisc2d::init_granular() {
   PairGranProxy::init_granular();
   require_supported_setup();
   load_type_pair_matrices();
+  sleep_ = static_cast<FixFarFieldSleep *>(modify->find_fix_style("far_field_sleep", 0));
   if (comm->me == 0 && !announced_) {
     announced_ = true;  // once: decks run many short runs (settling loops)
     const char *line = "pair gran/disc2d: disc contact kernel on the slab (x-z forces, torque about y)\n";
@@ -166,6 +168,13 @@ void PairGranDisc2d::compute_force(int eflag, int vflag, int addflag) {
   const int row = ntypes_row_;
   const double *kn_m = kn_.data(), *kt_m = kt_.data(), *gn_m = gamman_.data();
   const double *gt_m = gammat_.data(), *mu_m = friction_.data();
+  // A contact between two sleepers (fix far_field_sleep) is skipped except on
+  // the fix's full passes and when contacts or the virial are output: neither
+  // particle moves, so its history would not change and its force is only
+  // read on the full passes.
+  const int *mask = atom->mask;
+  const int sleep_bit =
+      (sleep_ && sleep_->skips_sleeping_pairs() && !addflag && !eflag && !vflag) ? sleep_->sleep_bit() : 0;
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
@@ -176,9 +185,11 @@ void PairGranDisc2d::compute_force(int eflag, int vflag, int addflag) {
     int *flags = first_flags[i];
     double *hist_i = first_hist[i];
     const int jnum = numneigh[i];
+    const bool i_asleep = (mask[i] & sleep_bit) != 0;
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
+      if (i_asleep && (mask[j] & sleep_bit)) continue;
       const double delx = xi - x[j][0];
       const double delz = zi - x[j][2];
       const double rsq = delx * delx + delz * delz;

@@ -37,6 +37,7 @@ class PairGranDisc2d : public PairGranProxy {
   // per type pair, row-major over [itype * ntypes_row + jtype], types from 1
   int ntypes_row_;
   bool announced_;  // the kernel's one line in the log, printed at the first init
+  class FixFarFieldSleep *sleep_;  // the sleeping far field, if any: its pairs may be skipped
   std::vector<double> kn_, kt_, gamman_, gammat_, friction_;
 };
 

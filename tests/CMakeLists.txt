@@ -13,6 +13,8 @@ epb_test(slab_mapping_np1 test_slab_mapping.py 1 120)
 epb_test(slab_mapping_np2 test_slab_mapping.py 2 120)
 epb_test(local_damping_np1 test_local_damping.py 1 120)
 epb_test(local_damping_np2 test_local_damping.py 2 120)
+epb_test(sleep_block_np1 test_sleep.py 1 300 block)
+epb_test(sleep_block_np2 test_sleep.py 2 300 block)
 epb_test(fix_errors_np1 test_fix_errors.py 1 900)
 epb_test(machine_meshes test_meshes.py 1 60)
 # an error on one rank (MPI_Abort) keeps its ERROR line, output redirected
@@ -74,6 +76,7 @@ endfunction()
 epb_ground_tests(tunnel test_tunnel.py invariants:1 invariants:2 ranks:1 restart:1 restart:2 restart_pressure:1
                  pressure:1 pressure:2 extend:1 extend:2 lining:1 lining:2 refusals:1)
 epb_ground_tests(contact_path test_contact_path.py tunnel:1 tunnel:2 walls:1)
+epb_ground_tests(sleep test_sleep.py tunnel:1 tunnel:2 restart:1)
 add_test(NAME stability_stiff_np1
          COMMAND ${EPB_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_stability.py stiff --np 1
                  --ground ${EPB_TEST_GROUND})

@@ -33,6 +33,8 @@ FIXES = {
                                        "cap_depth": ("nonneg", "0.05"), "every": ("int1", "10"),
                                        "mode": ("word:zone|sticky", "zone"), "cap": ("word:circle|ellipse", "circle")},
                         "MACHINE"),
+    "far_field_sleep": ("tunnel tbm distance 0.05", {"still": ("pos", "0.0001"), "window": ("int1", "1000"),
+                                                     "every": ("int1", "50"), "force": ("pos", "2")}, "MACHINE"),
 }
 
 # whole-line faults: (style, line, expected message) beyond the per-keyword table
@@ -55,6 +57,12 @@ LINE_FAULTS = [
      "'lining' must be moving|still, got 'sometimes'"),
     ("tunnel_advance", "fix bad all tunnel_advance meshes 1 shield diameter 0.1 axis_z 0 chamber 0.02 face 0.05 lining shield",
      "missing value for 'lining'"),
+    ("far_field_sleep", "fix bad all far_field_sleep distance 0.05", "missing required keyword 'still' (a displacement [m])"),
+    ("far_field_sleep", "fix bad all far_field_sleep tunnel tbm still 0.001", "keyword 'tunnel' needs 'distance'"),
+    ("far_field_sleep", "fix bad all far_field_sleep still 0.001 distance 0.05", "'distance' and 'condition' are measured from the machine"),
+    ("far_field_sleep", "fix bad all far_field_sleep still 0.001 window 1000 every 30", "'window' must be a multiple of 'every' (30), got '1000'"),
+    ("far_field_sleep", "fix bad all far_field_sleep tunnel shield distance 0.05 still 0.001", "'tunnel' fix 'shield' is style mesh/surface, expected tunnel_advance"),
+    ("far_field_sleep", "fix bad all far_field_sleep tunnel tbm distance 0.05 still 0.001 condition tbm", "'condition' fix 'tbm' is style tunnel_advance, expected region_friction"),
     ("chamber_delete", "fix bad all chamber_delete tunnel nofix", "'tunnel' names no fix: 'nofix'"),
     ("chamber_delete", "fix bad all chamber_delete tunnel shield", "'tunnel' fix 'shield' is style mesh/surface, expected tunnel_advance"),
     ("chamber_delete", "fix bad all chamber_delete every 10", "missing required keyword 'tunnel'"),
@@ -94,6 +102,10 @@ ORDER_FAULTS = [
      "fix g (gravity) adds forces and is defined after it: define the platen last"),
     ("shear_platen", "fix bad all shear_platen stress 1e5 area 0.2 gain 0.2", "fix f all addforce 0 0 1",
      "fix f (addforce) adds forces and is defined after it: define the platen last"),
+    ("far_field_sleep", "fix bad all far_field_sleep still 0.001", "fix f all addforce 0 0 1",
+     "fix f (addforce) adds forces and is defined after it: define far_field_sleep last"),
+    ("far_field_sleep", "fix bad all far_field_sleep still 0.001", "unfix gravity",
+     "needs fix gravity: the wake threshold is a fraction of the weight"),
 ]
 
 FAULTS = {
