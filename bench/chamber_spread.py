@@ -31,7 +31,7 @@ CASE = {"scene": "tiny", "speed": 0.4, "chamber_length": 0.25, "openings": 1, "m
 
 def second_half(out, lam_from=0.45):
     h = epb_post.read_csv(out / "history.csv")
-    sc = {k: v[0] for k, v in epb_post.read_csv(out / "scene.csv").items()}
+    sc = epb_post.read_scene(out)
     late = h["face_proto"] > lam_from
     return float(h["chamber_pressure"][late].mean()), float(h["face_force"][late].mean() / sc["diameter"])
 

@@ -39,18 +39,16 @@ PATHS = ("stock", "fast")
 
 
 def command(a, scene, path, np, out):
-    base = epb_post.mpi_prefix(np) + [str(a.exe), "-echo", "none", "-log", str(out / "log.liggghts"),
-                                      "-var", "decks", str(ROOT / "decks"), "-var", "scene", a.scene,
-                                      "-var", "contact", path]
+    both = {"scene": a.scene, "contact": path}
     if scene == "tunnel":
         embed = 0.3  # decks/tunnel/in.tunnel's launch face position (prototype m)
-        return base + ["-in", str(ROOT / "decks/tunnel/in.tunnel"), "-var", "ground", str(a.ground),
-                       "-var", "out", str(out), "-var", "milestones", f"{embed + a.advance:g}",
-                       "-var", "python", sys.executable, "-var", "progress", "100000"]
+        return epb_post.liggghts_command(a.exe, ROOT / "decks/tunnel/in.tunnel",
+                                         dict(both, ground=a.ground, out=out, milestones=f"{embed + a.advance:g}",
+                                              python=sys.executable, progress=100000), out / "log.liggghts", np)
     data, width = a.data[scene]
     steps = a.hold_steps if scene == "hold" else a.tiled_steps
-    return base + ["-in", str(HERE / "decks/in.hold"), "-var", "data", str(data), "-var", "width", width,
-                   "-var", "steps", str(steps)]
+    return epb_post.liggghts_command(a.exe, HERE / "decks/in.hold", dict(both, data=data, width=width, steps=steps),
+                                     out / "log.liggghts", np)
 
 
 def measure(a, scene, path, np):

@@ -121,11 +121,8 @@ def variables(a, value):
 
 def run(exe, scene, v, out, np_):
     out.mkdir(parents=True, exist_ok=True)
-    cmd = epb_post.mpi_prefix(np_) + [exe, "-echo", "none", "-in", str(ROOT / DECK[scene]),
-                                      "-log", str(out / "log.lammps"), "-var", "decks", str(ROOT / "decks"),
-                                      "-var", "out", str(out), "-var", "python", sys.executable]
-    for k, val in v.items():
-        cmd += ["-var", k, str(val)]
+    cmd = epb_post.liggghts_command(exe, ROOT / DECK[scene], dict(v, out=out, python=sys.executable),
+                                    out / "log.lammps", np_)
     t0 = time.time()
     p = subprocess.run(cmd, cwd=out, capture_output=True, text=True)
     wall = time.time() - t0
@@ -163,7 +160,7 @@ def measure(scene, out, v, milestone):
         p = epb_post.read_dump(out / "ground.dump")
         _, _, e, e_all = epb_post.planar_void_ratio_bands(p, 10)
         return ({"void_ratio": e_all, "band_spread": float(max(abs(e - e_all)))}, {}, float("nan"), particles(out))
-    sc = tunnel_results.scene(out)
+    sc = epb_post.read_scene(out)
     dump = dict(tunnel_results.milestones(out))[milestone]
     xd, settle = tunnel_results.surface_settlement(epb_post.read_dump(dump), sc, milestone * sc["lambda"])
     h = epb_post.read_csv(out / "history.csv")

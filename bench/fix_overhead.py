@@ -30,10 +30,10 @@ def main(argv=None):
     a = ap.parse_args(argv)
     out = a.out.resolve()
     out.mkdir(parents=True, exist_ok=True)
-    cmd = epb_post.mpi_prefix(a.np) + [a.exe, "-echo", "none", "-in", str(ROOT / "decks/tunnel/in.tunnel"), "-log", str(out / "log.lammps"),
-            "-var", "decks", str(ROOT / "decks"), "-var", "scene", a.scene, "-var", "ground", str(a.ground.resolve()),
-            "-var", "out", str(out), "-var", "milestones", f"{a.to:g}", "-var", "last_milestone", f"{a.to:g}",
-            "-var", "python", sys.executable, "-var", "progress", "0"]
+    cmd = epb_post.liggghts_command(a.exe, ROOT / "decks/tunnel/in.tunnel",
+                                    {"scene": a.scene, "ground": a.ground.resolve(), "out": out,
+                                     "milestones": f"{a.to:g}", "last_milestone": f"{a.to:g}",
+                                     "python": sys.executable, "progress": 0}, out / "log.lammps", a.np)
     t0 = time.time()
     p = subprocess.run(cmd, cwd=out, capture_output=True, text=True)
     wall = time.time() - t0

@@ -6,8 +6,11 @@ areas pi r^2, the 2D model's measure.  Readers take LIGGGHTS text dumps
 """
 import csv
 import pathlib
+import re
 
 import numpy as np
+
+DECKS = pathlib.Path(__file__).resolve().parent.parent / "decks"
 
 
 def mpi_prefix(np_):
@@ -19,11 +22,37 @@ def mpi_prefix(np_):
     return ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(np_)]
 
 
+def liggghts_command(exe, deck, variables, log, np_=1, wrapper=()):
+    """The command line that runs liggghts-epb (exe) on deck on np_ ranks,
+    its log in log, with -var decks (the project's decks/) and -var NAME
+    VALUE for each of variables (a list value: one argument per element, an
+    index variable's several values).  wrapper goes between mpirun and the
+    engine (the tests' stdbuf)."""
+    cmd = mpi_prefix(np_) + [*wrapper, str(exe), "-echo", "none", "-in", str(deck), "-log", str(log),
+                             "-var", "decks", str(DECKS)]
+    for k, v in variables.items():
+        cmd += ["-var", k] + ([str(x) for x in v] if isinstance(v, (list, tuple)) else [str(v)])
+    return cmd
+
+
+def friction_of(run):
+    """The friction a run's folder is named for, as written there: '0.5' of
+    tunnel_mu0.5 or shear_mu0.5 (post/run_demo.py, run_calibration.py) and
+    of ..._mu_soil0.5_seed1 (bench/error_vs_time.py); None for another name."""
+    m = re.search(r"mu(?:_soil)?([0-9.]+)(?:_seed[0-9]+)?$", pathlib.Path(run).name)
+    return m.group(1) if m else None
+
+
+def read_scene(run):
+    """A tunnel run's scene.csv (decks/tunnel/in.tunnel: lambda, diameter,
+    axis_z, surface_z, ..., particles, d50) as {name: float}."""
+    return {k: float(v[0]) for k, v in read_csv(pathlib.Path(run) / "scene.csv").items()}
+
+
 def deck_variables(pairs):
     """{NAME: VALUE} from NAME=VALUE strings (deck variables passed on by the
     drivers); a pair without a deck variable's name or a value raises
     ValueError naming it."""
-    import re
     out = {}
     for kv in pairs:
         name, eq, value = kv.partition("=")

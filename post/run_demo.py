@@ -34,10 +34,7 @@ import epb_post  # noqa: E402
 def liggghts(exe, deck, cwd, variables, np=1, log="log.lammps", console=None):
     """Run a deck; with console (a path) its screen output is appended there,
     as for runs side by side, whose lines would otherwise mix."""
-    cmd = epb_post.mpi_prefix(np) + [exe, "-echo", "none", "-in", str(deck), "-log", log,
-                                     "-var", "decks", str(ROOT / "decks")]
-    for k, v in variables.items():
-        cmd += ["-var", k] + ([str(x) for x in v] if isinstance(v, list) else [str(v)])
+    cmd = epb_post.liggghts_command(exe, deck, variables, log, np)
     print("epb demo:", " ".join(cmd), flush=True)
     t0 = time.time()
     if console:

@@ -7,7 +7,6 @@ shear displacement, one curve per friction.
 """
 import argparse
 import pathlib
-import re
 import sys
 
 import numpy as np
@@ -52,9 +51,7 @@ def main(argv=None):
     fig, (ga, sa, va) = plt.subplots(1, 3, figsize=(12, 3.5))
     rows = []
     for run in a.runs:
-        # run folders: shear_mu0.5 (run_calibration), ..._mu_soil0.5_seed1 (bench/error_vs_time)
-        m = re.search(r"mu(?:_soil)?([0-9.]+)(?:_seed[0-9]+)?$", run.name)
-        mu = m.group(1) if m else run.name
+        mu = epb_post.friction_of(run) or run.name
         s, h = summarize(run)
         sa.plot(h["shear_displacement"] * 1e3, h["stress_ratio"], label=f"mu={mu}")
         va.plot(h["shear_displacement"] * 1e3, h["vertical_displacement"] * 1e3, label=f"mu={mu}")

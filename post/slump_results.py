@@ -6,7 +6,6 @@ final surface profile per friction, slumped height and run-out.
 """
 import argparse
 import pathlib
-import re
 import sys
 
 import numpy as np
@@ -54,8 +53,7 @@ def main(argv=None):
     top = max(s["height"] for s, *_ in results)
     half = 5 * top
     for k, (run, (s, xs, hs, p)) in enumerate(zip(a.runs, results)):
-        m = re.search(r"mu([0-9.]+)$", run.name)
-        mu = m.group(1) if m else run.name
+        mu = epb_post.friction_of(run) or run.name
         rows.append((mu, f"{s['height']:.5f}", f"{s['height_d50']:.2f}", f"{s['runout']:.4f}", s["n"]))
         axes[0].plot(xs, hs, label=f"mu={mu}")
         ax = axes[k + 1]

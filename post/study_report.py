@@ -15,7 +15,6 @@ present (a milestone or case missing) says so.
 """
 import argparse
 import pathlib
-import re
 import sys
 
 import numpy as np
@@ -32,9 +31,9 @@ def cases(study):
     """{friction: run dir} for the tunnel_mu<f> folders that finished (have history.csv)."""
     out = {}
     for d in sorted(study.glob("tunnel_mu*")):
-        m = re.fullmatch(r"tunnel_mu([0-9.]+)", d.name)
-        if m and (d / "history.csv").exists() and (d / "scene.csv").exists():
-            out[float(m.group(1))] = d.resolve()
+        mu = epb_post.friction_of(d)
+        if mu and (d / "history.csv").exists() and (d / "scene.csv").exists():
+            out[float(mu)] = d.resolve()
     return dict(sorted(out.items(), reverse=True))
 
 
@@ -88,7 +87,7 @@ class Case:
     """What the report needs of one run at one milestone, prototype units."""
 
     def __init__(self, run, milestone):
-        self.run, self.sc = run, tunnel_results.scene(run)
+        self.run, self.sc = run, epb_post.read_scene(run)
         self.lam, self.D = self.sc["lambda"], self.sc["diameter"]
         self.hist = epb_post.read_csv(run / "history.csv")
         self.ms, f = nearest_milestone(run, milestone)

@@ -26,10 +26,6 @@ import epb_post  # noqa: E402
 import epb_vtk  # noqa: E402
 
 
-def scene(run):
-    return {k: float(v[0]) for k, v in epb_post.read_csv(run / "scene.csv").items()}
-
-
 def milestones(run):
     out = []
     for f in run.glob("field_*.dump"):
@@ -70,8 +66,8 @@ def surface_settlement(p, sc, face, bins_per_d=4):
 def label_of(run, given):
     if given:
         return given
-    m = re.search(r"mu([0-9.]+)$", run.name)
-    return f"mu={m.group(1)}" if m else run.name
+    mu = epb_post.friction_of(run)
+    return f"mu={mu}" if mu else run.name
 
 
 def plot_settlement(ax, xd, s, label):
@@ -97,7 +93,7 @@ def main(argv=None):
     point_rows = []
     for run, lab in zip(a.runs, labels):
         run = run.resolve()
-        sc = scene(run)
+        sc = epb_post.read_scene(run)
         lab = label_of(run, lab)
         fig, ax = plt.subplots(figsize=(6, 3.5))
         rows = []

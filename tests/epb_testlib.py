@@ -63,19 +63,13 @@ def workdir(name):
     return d
 
 
-mpi_prefix = epb_post.mpi_prefix
-
-
 def engine(deck, variables, np=1, cwd=None, timeout=900, stdbuf=True):
     """Run liggghts-epb on deck with -var NAME VALUE pairs (the log in cwd,
     log.lammps); returns the CompletedProcess.  stdbuf=False: the engine's
     own buffering, as a user redirecting its output gets it."""
     cwd = pathlib.Path(cwd or workdir(pathlib.Path(deck).stem))
-    cmd = mpi_prefix(np) + (["stdbuf", "-o0", "-e0"] if stdbuf else []) + [
-        EXE, "-echo", "none", "-in", str(deck), "-log", str(cwd / "log.lammps"), "-var", "decks", str(DECKS)]
-    for k, v in variables.items():
-        # an index variable with several values: one argument each
-        cmd += ["-var", k] + ([str(x) for x in v] if isinstance(v, (list, tuple)) else [str(v)])
+    cmd = epb_post.liggghts_command(EXE, deck, variables, cwd / "log.lammps", np,
+                                    wrapper=["stdbuf", "-o0", "-e0"] if stdbuf else [])
     return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, errors="replace", timeout=timeout)
 
 

@@ -156,7 +156,7 @@ def tunnel():
 
     out, _, text = drive("huge_cap", cap_depth=100)
     p = epb_post.read_dump(out / "field_0.4.dump")
-    sc = {k: v[0] for k, v in epb_post.read_csv(out / "scene.csv").items()}
+    sc = epb_post.read_scene(out)
     face = thermo_blocks(text)[-1]["tbm"][-1]
     # the cap never reaches beyond the face's height (fix region_friction): a cap
     # deeper than the box conditions the whole band |z - axis| < D/2 ahead

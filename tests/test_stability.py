@@ -171,7 +171,7 @@ def tunnel_stiff(ground):
         # stress there) with four such contacts, 1/2 (factor kn) delta^2 each,
         # all turned into its kinetic energy; plus 10x the advance rate.  A
         # numerical blow-up grows without bound (NaN or km/s).
-        sc = {k: v[0] for k, v in epb_post.read_csv(out / "scene.csv").items()}
+        sc = epb_post.read_scene(out)
         g = 98.1 / sc["lambda"]
         force = 2600 / 1.196 * g * sc["surface_z"] * sc["d50"] * 1.0
         m50 = 2600 * math.pi * (sc["d50"] / 2) ** 2

@@ -55,13 +55,9 @@ def drive(np=NP, **extra):
     return out, text
 
 
-def scene(out):
-    return {k: v[0] for k, v in epb_post.read_csv(out / "scene.csv").items()}
-
-
 def invariants():
     out, text = drive()
-    s = scene(out)
+    s = epb_post.read_scene(out)
     final = thermo_blocks(text)[-1]
     face = final["tbm"][-1]
     target = 0.6 * s["lambda"]
@@ -149,7 +145,7 @@ def pressure():
     must remove more than that, and the chamber's mean pressure (over the
     second half of the drive) must be lower; bookkeeping stays exact."""
     rate_run, _ = drive()
-    s = scene(rate_run)
+    s = epb_post.read_scene(rate_run)
     r = [x for x in history(rate_run) if x["face_proto"] > 0.45]
     p_face = sum(x["face_force"] for x in r) / len(r) / s["diameter"]  # per metre of slab (thickness 1)
     check(p_face > 0, "mean face pressure in rate mode [Pa]", "> 0", f"{p_face:.4g}")
@@ -174,7 +170,7 @@ def pressure():
 def ranks():
     one, _ = drive(np=1)
     two, _ = drive(np=2)
-    compare_statistics(one, two, "1 against 2 ranks", scene(one)["d50"])
+    compare_statistics(one, two, "1 against 2 ranks", epb_post.read_scene(one)["d50"])
 
 
 def restart(**servo):
@@ -192,7 +188,7 @@ def restart(**servo):
         # on several ranks the restart deals the particles out in another
         # order, so the force sums round differently (1e-9 m seen at 0.6 m)
         # and the flow's chaos may grow that: same statistics, as for ranks
-        compare_statistics(straight, part, "straight against stopped and resumed", scene(straight)["d50"])
+        compare_statistics(straight, part, "straight against stopped and resumed", epb_post.read_scene(straight)["d50"])
 
 
 def machine_points(path):
@@ -231,7 +227,7 @@ def extend():
     _, text = run(DECKS / "tunnel/in.tunnel",
                   dict(CASE, out=short, resume=1, restart_file=short / "end.restart", milestones="0.6"),
                   np=NP, cwd=short, timeout=900)
-    s = scene(short)
+    s = epb_post.read_scene(short)
     face = thermo_blocks(text)[-1]["tbm"][-1]
     check(abs(face - 0.6 * s["lambda"]) <= 1e-12, "face after the extension [m]", f"{0.6 * s['lambda']:.9g}",
           f"{face:.12g}")
@@ -257,7 +253,7 @@ def lining():
     carried = {}
     for motion in ("moving", "still"):
         out, _ = drive(lining=motion, shield_length=0.3, mu_cond=0.5, milestones=[0.5, 0.6], last_milestone=0.6)
-        s = scene(out)
+        s = epb_post.read_scene(out)
         p, q = (epb_post.read_dump(out / f"field_{m}.dump") for m in ("0.5", "0.6"))
         tail = (0.5 - 0.3) * s["lambda"]
         gap = abs(p["z"] - s["axis_z"]) - p["radius"] - s["diameter"] / 2
