@@ -105,18 +105,25 @@ def read_snapshot(lines, start):
     return out
 
 
+CONTACT_COLUMNS = ("x1", "z1", "x2", "z2", "id1", "id2", "fx", "fz")
+
+
 def read_contacts(path):
-    """The contacts of a `dump local` of `compute pair/gran/local pos force`
-    (decks/tunnel/in.tunnel: x1 z1 x2 z2 fx fz), as six numpy arrays."""
+    """The contacts of a `dump local` of `compute pair/gran/local pos id
+    force` (decks/tunnel/in.tunnel: x1 z1 x2 z2 id1 id2 fx fz), as {column:
+    numpy array}; a dump of the deck before it wrote the ids (x1 z1 x2 z2 fx
+    fz) reads without id1 and id2."""
     lines = pathlib.Path(path).read_text().splitlines()
     if not lines or not lines[0].startswith("ITEM: TIMESTEP"):
         raise ValueError(f"{path}: not a LIGGGHTS local dump (no 'ITEM: TIMESTEP')")
     head = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ENTRIES"))
     n = int(lines[3])
-    c = np.array([l.split() for l in lines[head + 1:head + 1 + n]], dtype=float).reshape(n, -1) if n else np.zeros((0, 6))
-    if c.shape[1] != 6:
-        raise ValueError(f"{path}: {c.shape[1]} columns per contact, expected 6 (x1 z1 x2 z2 fx fz)")
-    return tuple(c[:, k] for k in range(6))
+    ncol = len(lines[head].split()) - 2
+    names = CONTACT_COLUMNS if ncol == 8 else tuple(c for c in CONTACT_COLUMNS if not c.startswith("id"))
+    if ncol != len(names):
+        raise ValueError(f"{path}: {ncol} columns per contact, expected 8 ({' '.join(CONTACT_COLUMNS)})")
+    c = np.array([l.split() for l in lines[head + 1:head + 1 + n]], dtype=float).reshape(n, ncol)
+    return {name: c[:, k] for k, name in enumerate(names)}
 
 
 def area_below(zc, r, t):

@@ -14,6 +14,7 @@ reported with its numbers.  A row that cannot be measured from the runs
 present (a milestone or case missing) says so.
 """
 import argparse
+import functools
 import pathlib
 import sys
 
@@ -25,6 +26,9 @@ import tunnel_results  # noqa: E402
 
 FRICTIONS = (0.5, 0.3, 0.1, 0.0)
 BY_ADVANCE = {"S4": 0.3, "S5": 0.1, "S6": 0.0}  # rows whose values are by milestone, for one friction
+# each dump parsed once: the report's measures and tunnel_results' figures share these
+read_field = functools.lru_cache(maxsize=None)(epb_post.read_dump)
+read_contacts = functools.lru_cache(maxsize=None)(epb_post.read_contacts)
 
 
 def cases(study):
@@ -61,24 +65,30 @@ def nearest_milestone(run, want):
     return (m, f) if abs(m - want) < 1e-6 else (None, None)
 
 
-def pure_rotation_rate(p, contacts):
+def index_of(ids, wanted):
+    """Positions of the particle ids wanted in a field dump's sorted ids."""
+    k = np.minimum(np.searchsorted(ids, wanted), len(ids) - 1)
+    if not np.array_equal(ids[k], wanted):
+        raise ValueError("a contact names a particle the field dump lacks")
+    return k
+
+
+def pure_rotation_rate(p, c):
     """Per-particle averaged pure rotation rate (doc/rotation_rate.md): for a
     contact of discs i, j the radius-weighted average of their spin rates,
     (r_i w_i + r_j w_j) / (r_i + r_j) [rad/s, signed, about +y]: the rotation
     the pair has without its rolling part (zero for discs rolling over each
     other like meshing gears, the pair's spin when both turn as one body);
-    each particle takes the mean over its particle contacts."""
-    key = {(round(x, 7), round(z, 7)): k for k, (x, z) in enumerate(zip(p["x"], p["z"]))}
-    rate = np.zeros(len(p["x"]))
-    count = np.zeros(len(p["x"]))
-    for x1, z1, x2, z2, *_ in contacts:
-        i, j = key.get((round(x1, 7), round(z1, 7))), key.get((round(x2, 7), round(z2, 7)))
-        if i is None or j is None:
-            continue  # a wall contact, or a ghost image
-        ri, rj = p["radius"][i], p["radius"][j]
-        v = (ri * p["omegay"][i] + rj * p["omegay"][j]) / (ri + rj)
-        rate[[i, j]] += v
-        count[[i, j]] += 1
+    each particle takes the mean over its particle contacts (c:
+    epb_post.read_contacts, matched to the field dump p by particle id)."""
+    i, j = (index_of(p["id"], c[k]) for k in ("id1", "id2"))
+    r, w = p["radius"], p["omegay"]
+    v = (r[i] * w[i] + r[j] * w[j]) / (r[i] + r[j])
+    # each contact adds to i, then j, in dump order (the sums' order, to the last bit)
+    ends = np.column_stack([i, j]).ravel()
+    rate = np.zeros(len(r))
+    np.add.at(rate, ends, np.repeat(v, 2))
+    count = np.bincount(ends, minlength=len(r))
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.where(count > 0, rate / np.maximum(count, 1), np.nan)
 
@@ -90,10 +100,10 @@ class Case:
         self.run, self.sc = run, epb_post.read_scene(run)
         self.lam, self.D = self.sc["lambda"], self.sc["diameter"]
         self.hist = epb_post.read_csv(run / "history.csv")
-        self.ms, f = nearest_milestone(run, milestone)
-        self.p = epb_post.read_dump(f) if f else None
+        self.ms, self.field = nearest_milestone(run, milestone)
+        self.p = read_field(self.field) if self.field else None
         if self.p is not None:
-            self.face = self.ms * self.lam
+            self.face = tunnel_results.face_of(self.sc, self.ms)
             self.xd, self.s = tunnel_results.surface_settlement(self.p, self.sc, self.face)
 
     def ok(self):
@@ -167,26 +177,32 @@ class Case:
         sel = (p["x"] > self.face) & (ux > threshold_mm)
         return float(np.sum(np.pi * p["radius"][sel] ** 2) / self.D ** 2)
 
+    def contacts(self):
+        """The contacts at the milestone (epb_post.read_contacts), None if not dumped."""
+        path = tunnel_results.contacts_of(self.field)
+        return read_contacts(path) if path.exists() else None
+
     def contact_force_ahead_above(self):
         """Mean contact force [N per m of slab] in the zone above and ahead of
         the cutter face: face <= x <= face + D, z >= axis - D/2."""
-        path = self.run / f"contacts_{self.ms:g}.dump"
-        if not path.exists():
+        c = self.contacts()
+        if c is None:
             return float("nan")
-        x1, z1, x2, z2, fx, fz = epb_post.read_contacts(path)
-        xm, zm = 0.5 * (x1 + x2), 0.5 * (z1 + z2)
-        f = np.hypot(fx, fz)
+        xm, zm = 0.5 * (c["x1"] + c["x2"]), 0.5 * (c["z1"] + c["z2"])
+        f = np.hypot(c["fx"], c["fz"])
         sel = (xm >= self.face) & (xm <= self.face + self.D) & (zm >= self.sc["axis_z"] - self.D / 2)
         return float(f[sel].mean()) if sel.any() else float("nan")
 
     def rotation_rate_zone(self):
         """Mean magnitude of the averaged pure rotation rate [rad/s] within
         one D of the face centre (the magnitude: the sign is the sense of
-        rotation, which flips across the face, and would cancel in a mean)."""
-        path = self.run / f"contacts_{self.ms:g}.dump"
-        if not path.exists():
+        rotation, which flips across the face, and would cancel in a mean;
+        NaN where the contacts dump lacks the particle ids: a run of the deck
+        before it wrote them)."""
+        c = self.contacts()
+        if c is None or "id1" not in c:
             return float("nan"), None
-        apr = pure_rotation_rate(self.p, zip(*epb_post.read_contacts(path)))
+        apr = pure_rotation_rate(self.p, c)
         p = self.p
         sel = np.hypot(p["x"] - self.face, p["z"] - self.sc["axis_z"]) < self.D
         sel &= np.isfinite(apr)
@@ -379,7 +395,8 @@ def main(argv=None):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    tunnel_results.main([str(r) for r in runs.values()] + ["--out", str(out), "--milestone", f"{a.milestone:g}"])
+    tunnel_results.main([str(r) for r in runs.values()] + ["--out", str(out), "--milestone", f"{a.milestone:g}"],
+                        read_field=read_field, read_contacts=read_contacts)
     apr = rotation_plot(at, out, plt)
     rows = conclusions(at, by_ms)
     epb_post.write_csv(out / "conclusions.csv", ["id", "conclusion", "quantity", "values", "verdict", "note"],

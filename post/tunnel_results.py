@@ -27,6 +27,7 @@ import epb_vtk  # noqa: E402
 
 
 def milestones(run):
+    """[(advance [prototype m], field dump)] of a run, by advance."""
     out = []
     for f in run.glob("field_*.dump"):
         m = re.match(r"field_(.+)\.dump", f.name)
@@ -34,7 +35,13 @@ def milestones(run):
     return sorted(out)
 
 
-def face_of(dump_path, sc, milestone):
+def contacts_of(field_dump):
+    """The contacts dump written beside a field dump (field_X.dump: contacts_X.dump)."""
+    return field_dump.with_name("contacts_" + field_dump.name[len("field_"):])
+
+
+def face_of(sc, milestone):
+    """The face position [model m] at a milestone [prototype m of advance]."""
     return milestone * sc["lambda"]
 
 
@@ -70,11 +77,9 @@ def label_of(run, given):
     return f"mu={mu}" if mu else run.name
 
 
-def plot_settlement(ax, xd, s, label):
-    ax.plot(xd, s, label=label)
-
-
-def main(argv=None):
+def main(argv=None, read_field=epb_post.read_dump, read_contacts=epb_post.read_contacts):
+    """read_field, read_contacts: the dump readers (post/study_report.py
+    passes the caching ones it measures with: each dump is parsed once)."""
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("runs", nargs="+", type=pathlib.Path)
     ap.add_argument("--out", type=pathlib.Path, required=True)
@@ -98,22 +103,17 @@ def main(argv=None):
         fig, ax = plt.subplots(figsize=(6, 3.5))
         rows = []
         for ms, f in milestones(run):
-            p = epb_post.read_dump(f)
-            xd, s = surface_settlement(p, sc, face_of(f, sc, ms))
+            p = read_field(f)
+            xd, s = surface_settlement(p, sc, face_of(sc, ms))
             ax.plot(xd, s, label=f"advance {ms:g} m")
             rows += [(ms, f"{x:.4f}", f"{v:.4f}") for x, v in zip(xd, s)]
             if abs(ms - a.milestone) < 1e-9:
                 ax_all.plot(xd, s, label=lab)
                 all_rows += [(lab, f"{x:.4f}", f"{v:.4f}") for x, v in zip(xd, s)]
                 fields(p, sc, ms, a.out / f"field_{lab.replace('=', '')}.png", lab, plt)
-                forces(run / f"contacts_{f.name[6:-5]}.dump", sc, ms, a.out / f"forces_{lab.replace('=', '')}.png", lab, plt)
-        for axx in (ax,):
-            axx.invert_yaxis()
-            axx.axvline(0.0, color="k", lw=0.6)
-            axx.set_xlabel("x/d (distance to the cutter face / diameter)")
-            axx.set_ylabel("surface settlement [mm, prototype]")
-            axx.set_title(f"surface settlement, {lab}")
-            axx.legend(fontsize=7)
+                if contacts_of(f).exists():
+                    forces(read_contacts(contacts_of(f)), sc, ms, a.out / f"forces_{lab.replace('=', '')}.png", lab, plt)
+        settlement_axes(ax, "x/d (distance to the cutter face / diameter)", f"surface settlement, {lab}")
         fig.tight_layout()
         fig.savefig(a.out / f"settlement_{lab.replace('=', '')}.png", dpi=120)
         plt.close(fig)
@@ -129,12 +129,7 @@ def main(argv=None):
             axx.set_title(f"point {name}: horizontal")
         point_rows += [(lab, f"{f_:.5f}", *(f"{h[k][i] * conv:.5f}" for k in ("ax", "az", "bx", "bz", "cx", "cz")))
                        for i, f_ in enumerate(face)]
-    ax_all.invert_yaxis()
-    ax_all.axvline(0.0, color="k", lw=0.6)
-    ax_all.set_xlabel("x/d")
-    ax_all.set_ylabel("surface settlement [mm, prototype]")
-    ax_all.set_title(f"surface settlement at advance {a.milestone:g} m")
-    ax_all.legend(fontsize=7)
+    settlement_axes(ax_all, "x/d", f"surface settlement at advance {a.milestone:g} m")
     fig_all.tight_layout()
     fig_all.savefig(a.out / "settlement_all.png", dpi=120)
     epb_post.write_csv(a.out / "settlement_all.csv", ["case", "x_over_d", "settlement_mm"], all_rows)
@@ -149,6 +144,16 @@ def main(argv=None):
     epb_post.write_csv(a.out / "points.csv", ["case", "face_m", "ax_mm", "az_mm", "bx_mm", "bz_mm", "cx_mm", "cz_mm"],
                        point_rows)
     print(f"wrote plots and CSV in {a.out}")
+
+
+def settlement_axes(ax, xlabel, title):
+    """Labels of a settlement plot: settlement down (positive down), the face at x/d = 0."""
+    ax.invert_yaxis()
+    ax.axvline(0.0, color="k", lw=0.6)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("surface settlement [mm, prototype]")
+    ax.set_title(title)
+    ax.legend(fontsize=7)
 
 
 def fields(p, sc, ms, path, lab, plt):
@@ -168,18 +173,17 @@ def fields(p, sc, ms, path, lab, plt):
     plt.close(fig)
 
 
-def forces(path, sc, ms, out, lab, plt):
-    """Contact force chains within 2 D of the cutter face, line width by
-    force; and every contact of the ground as VTK lines (same name, .vtp,
-    model units like the particles' VTK, so ParaView overlays the two)."""
-    if not path.exists():
-        return
-    x1, z1, x2, z2, fx, fz = epb_post.read_contacts(path)
+def forces(c, sc, ms, out, lab, plt):
+    """Contact force chains (c: epb_post.read_contacts) within 2 D of the
+    cutter face, line width by force; and every contact of the ground as VTK
+    lines (same name, .vtp, model units like the particles' VTK, so ParaView
+    overlays the two)."""
+    x1, z1, x2, z2, fx, fz = (c[k] for k in ("x1", "z1", "x2", "z2", "fx", "fz"))
     if len(x1) == 0:
         return
     epb_vtk.write_force_chains(out.with_suffix(".vtp"), x1, z1, x2, z2, fx, fz)
     f = np.hypot(fx, fz)
-    face, zc, D = ms * sc["lambda"], sc["axis_z"], sc["diameter"]
+    face, zc, D = face_of(sc, ms), sc["axis_z"], sc["diameter"]
     sel = (np.abs(0.5 * (x1 + x2) - face) < 2 * D) & (np.abs(0.5 * (z1 + z2) - zc) < 2 * D)
     fig, axx = plt.subplots(figsize=(5, 5))
     fmax = f[sel].max() if sel.any() else 1.0

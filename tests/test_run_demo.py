@@ -71,10 +71,10 @@ def main():
     # the force chains as VTK lines, read back by VTK: one cell per contact
     # of the milestone's contacts dump, the same forces
     chains = epb_vtk.read_vtk(plots / "forces_mu0.5.vtp")
-    x1, z1, x2, z2, fx, fz = epb_post.read_contacts(case_dir(runs, "0.5") / "contacts_0.4.dump")
-    check(chains["cells"] == len(x1), "force chain cells in forces_mu0.5.vtp", f"{len(x1)} (the contacts dump)",
-          chains["cells"])
-    f = np.hypot(fx, fz)
+    c = epb_post.read_contacts(case_dir(runs, "0.5") / "contacts_0.4.dump")
+    check(chains["cells"] == len(c["x1"]), "force chain cells in forces_mu0.5.vtp",
+          f"{len(c['x1'])} (the contacts dump)", chains["cells"])
+    f = np.hypot(c["fx"], c["fz"])
     err = float(np.max(np.abs(np.sort(chains["cell_data"]["force"]) - np.sort(f)))) / float(f.max())
     check(err <= 1e-12, "largest force difference, VTK against the dump / largest force", "<= 1e-12", f"{err:.2g}")
 
