@@ -47,9 +47,10 @@ def main(argv=None):
     if not (a.ground / "ground.restart").is_file():
         ap.error(f"--ground {a.ground}: no ground.restart (make one: ctest -R ground_tiny)")
     rows = []
+    skin1 = epb_post.deck_defaults(a.exe, ["skin"], CASE)["skin"]
     for ranks in (1, 2):
         for seed in range(1, a.seeds + 1):
-            skin = error_vs_time.SKIN * (1 + 0.1 * (seed - 1))
+            skin = error_vs_time.realization_skin(skin1, seed)
             out = (a.out / f"np{ranks}_seed{seed}").resolve()
             v = dict(CASE, ground=a.ground.resolve(), skin=skin)
             wall, failed = error_vs_time.run(a.exe, "tunnel", v, out, ranks)

@@ -86,34 +86,35 @@ BASE = {"shear": {"mu_soil": 0.5, "width": 0.1, "height": 0.05, "shear_strain": 
 DECK = {"shear": "decks/shear/in.shear", "slump": "decks/slump/in.slump", "tunnel": "decks/tunnel/in.tunnel",
         "ground": "decks/ground/in.ground"}
 RATE_KEY = {"shear": "shear_rate", "slump": "lift_speed", "tunnel": "speed"}
-SKIN = 0.0015  # decks/common/slab.in's default
+# the deck defaults the levers scale, as the scene's deck sees them (epb_post.deck_defaults)
+SCALED = ["rho", "kn", "kt", "skin", "g"]
 
 
-def scene_lambda(scene):
-    """lambda of a named scene, from decks/common/scene_<name>.in."""
-    text = (ROOT / f"decks/common/scene_{scene}.in").read_text()
-    return float(re.search(r"variable\s+lambda\s+index\s+([0-9.eE+-]+)", text).group(1))
-
-
-def variables(a, value):
+def scene_variables(a):
+    """The deck variables of every run of the ladder (the lever's aside)."""
     v = dict(BASE[a.scene], **a.set)
     if a.scene == "tunnel":
         v.update(scene=a.tunnel_scene, ground=str(a.ground), milestones=f"{a.milestone:g}",
                  last_milestone=f"{a.milestone:g}")
     if a.scene == "ground":
         v.update(scene=a.tunnel_scene, layers=a.ground_layers)
+    return v
+
+
+def variables(a, value):
+    v, base = scene_variables(a), a.defaults
     if a.lever == "dt_frac":
         v["dt_frac"] = value
     elif a.lever == "rho":
-        v["rho"] = 2600 * value
+        v["rho"] = base["rho"] * value
         if a.scene == "tunnel":  # mass scaling at constant weight: N times the mass under g / N
-            v["g"] = 98.1 / scene_lambda(a.tunnel_scene) / value
+            v["g"] = base["g"] / value
     elif a.lever == "kn":
-        v["kn"], v["kt"] = 1.5e8 * value, 1.0e8 * value
+        v["kn"], v["kt"] = base["kn"] * value, base["kt"] * value
     elif a.lever == "rate":
         v[RATE_KEY[a.scene]] = BASE[a.scene][RATE_KEY[a.scene]] * value
     elif a.lever == "skin":
-        v["skin"] = SKIN * value
+        v["skin"] = base["skin"] * value
     elif a.lever == "size_scale":
         v["size_scale"] = value
     return v
@@ -140,13 +141,14 @@ def particles(out):
     return int(loops[-1]) if loops else 0
 
 
-def measure(scene, out, v, milestone):
+def measure(a, out, v):
     """(scalar metrics, curves for the profile errors, inertial number,
     particles) of one run."""
+    scene, milestone = a.scene, a.milestone
     if scene == "shear":
         s, h = shear_results.summarize(out)
-        rho = float(v.get("rho", 2600))
-        inertial = v["shear_rate"] * 0.0076 * math.sqrt(rho / v["sigma"])
+        # rate d50 sqrt(rho / sigma), as the deck prints it
+        inertial = float(re.search(r"inertial number (\S+)", (out / "log.lammps").read_text()).group(1))
         # rows where the servo held sigma within 20 %: a platen that loses
         # contact for a moment makes tau / sigma spike (found at dt_frac 0.2-0.3)
         held = abs(h["sigma_n"] - v["sigma"]) < 0.2 * v["sigma"]
@@ -167,11 +169,11 @@ def measure(scene, out, v, milestone):
     conv = 1e3 / sc["lambda"]
     curves = {"settlement": (xd, settle)}
     curves.update({f"point_{k[0].upper()}": (h["face_proto"], h[k] * conv) for k in ("az", "bz", "cz")})
-    rho = float(v.get("rho", 2600))
-    g = float(v.get("g", 98.1 / sc["lambda"]))
+    rho = float(v.get("rho", a.defaults["rho"]))
+    g = float(v.get("g", a.defaults["g"]))
     depth = sc["surface_z"] - sc["axis_z"]
     p = rho * g * depth / 1.196  # bulk density at planar void ratio 0.196
-    inertial = v["speed"] * sc["lambda"] / sc["diameter"] * sc["d50"] * math.sqrt(rho / p)
+    inertial = float(v["speed"]) * sc["lambda"] / sc["diameter"] * sc["d50"] * math.sqrt(rho / p)
     return {"max_settlement_mm": float(np.max(settle))}, curves, inertial, int(sc["particles"])
 
 
@@ -199,9 +201,12 @@ def realization(a, v, seed):
     another realization of the same physics."""
     if a.scene != "tunnel":
         return dict(v, seed=seed)
-    if seed == 1:
-        return v
-    return dict(v, skin=float(v.get("skin", SKIN)) * (1 + 0.1 * (seed - 1)))
+    return dict(v, skin=realization_skin(float(v.get("skin", a.defaults["skin"])), seed)) if seed > 1 else v
+
+
+def realization_skin(skin, seed):
+    """The neighbour skin of the tunnel's realization `seed` (1, 2, ...) of a setting run at skin."""
+    return skin * (1 + 0.1 * (seed - 1))
 
 
 def on_grid(x, curve):
@@ -279,6 +284,7 @@ def main(argv=None):
             sys.exit(f"error_vs_time.py: --ground '{a.ground}' holds no ground.restart (decks/ground/in.ground)")
         a.ground = a.ground.resolve()
     ladder = [float(x) for x in a.values.split(",")] if a.values else LADDERS[a.lever]
+    a.defaults = epb_post.deck_defaults(a.exe, SCALED, scene_variables(a))
     out = a.out.resolve()
     rows, sems, ref_curves, failures, floor = [], [], None, [], {}
     for value in ladder:
@@ -295,7 +301,7 @@ def main(argv=None):
             walls.append(wall)
             if failed:
                 break
-            m, curves, inertial, n = measure(a.scene, run_dir, v, a.milestone)
+            m, curves, inertial, n = measure(a, run_dir, v)
             runs.append(m)
             realizations.append(curves)
         curves = mean_curves(realizations)

@@ -41,8 +41,8 @@ sys.path.insert(0, str(ROOT / "post"))
 import epb_post  # noqa: E402
 
 LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
-PAPER = {"particles": 150000, "travel": 3.4 - 0.3, "speed": 0.1, "dmin": 0.006, "rho": 2600.0, "kn": 1.5e8,
-         "cases": 4}
+# the paper's drive; its discs' rho, dmin, thickness and kn are the decks' (epb_post.deck_defaults)
+PAPER = {"particles": 150000, "travel": 3.4 - 0.3, "speed": 0.1, "cases": 4}
 
 
 def loop_work(log_files):
@@ -80,20 +80,14 @@ def efficiency_from_ranks(ranks_csv):
     return wall[1] / wall[2] / 2
 
 
-def scene_values(scene):
-    """lambda and size_scale of a scene (decks/common/scene_<scene>.in)."""
-    text = (ROOT / f"decks/common/scene_{scene}.in").read_text()
-    vals = dict(re.findall(r"^variable\s+(lambda|size_scale)\s+index\s+(\S+)", text, re.M))
-    return float(vals["lambda"]), float(vals["size_scale"])
-
-
-def ground_projection(log, scene, eff, cores):
+def ground_projection(exe, log, scene, eff, cores):
     """Rows (cores, hours) for the paper-scale ground, from a smaller scene's ground log."""
     if not log.is_file():
         sys.exit(f"project_paper.py: --ground-log {log}: no such file")
     work, time_ranks = loop_work([log])
     per_rank = work / time_ranks
-    lam, size = scene_values(scene)
+    s = epb_post.deck_defaults(exe, ["lambda", "size_scale"], {"scene": scene})
+    lam, size = s["lambda"], s["size_scale"]
     factor = (size / lam) ** 3
     print(f"ground ({scene}, {log}): {work:.3g} particle-steps at {per_rank / 1e6:.2f} M/s per rank; "
           f"paper scale x (size_scale {size:g} / lambda {lam:g})^3 = x{factor:.0f}")
@@ -102,6 +96,8 @@ def ground_projection(log, scene, eff, cores):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--exe", default=str(ROOT / "build/liggghts-epb"), type=epb_post.executable,
+                    help="liggghts-epb, to read the decks' defaults (the paper scene's discs and springs)")
     ap.add_argument("--ladders", type=pathlib.Path, help="--out folder of the tunnel ladders")
     src = ap.add_mutually_exclusive_group(required=True)
     src.add_argument("--contact-path", type=pathlib.Path, help="contact_path.csv of bench/contact_path.py")
@@ -135,7 +131,7 @@ def main(argv=None):
     write_projection(a, rows, eff_file)
     if a.ground_log:
         eff = sources[-1][2]
-        ground_rows = ground_projection(a.ground_log, a.ground_scene, eff, map(int, a.cores.split(",")))
+        ground_rows = ground_projection(a.exe, a.ground_log, a.ground_scene, eff, map(int, a.cores.split(",")))
         print("| paper-scale ground | cores | hours |\n|---|---|---|")
         for cores, hours in ground_rows:
             print(f"| {a.ground_scene} ground's log scaled | {cores} | {hours:.1f} |")
@@ -158,12 +154,13 @@ def contact_path_rates(path):
 
 
 def projection_rows(a, label, per_rank, eff, eff_source):
-    m_min = PAPER["rho"] * math.pi * (PAPER["dmin"] / 2) ** 2
+    d = epb_post.deck_defaults(a.exe, ["rho", "dmin", "thickness", "kn"], {"scene": "paper"})
+    m_min = d["rho"] * math.pi * (d["dmin"] / 2) ** 2 * d["thickness"]
     rows = []
     for spec in a.settings:
         name, _, kv = spec.partition(":")
         s = dict(x.split("=") for x in kv.split(","))
-        dt = float(s["dt_frac"]) * math.sqrt(m_min / PAPER["kn"])
+        dt = float(s["dt_frac"]) * math.sqrt(m_min / d["kn"])
         steps = PAPER["travel"] / (PAPER["speed"] * float(s["rate"]) * dt)
         work = steps * PAPER["particles"]
         for cores in map(int, a.cores.split(",")):

@@ -35,6 +35,26 @@ def liggghts_command(exe, deck, variables, log, np_=1, wrapper=()):
     return cmd
 
 
+def deck_defaults(exe, names, variables):
+    """{NAME: float} for the deck variables names as a deck sees them after
+    its common includes (decks/common/scene.in when variables name a scene,
+    then material.in and slab.in; -var for each of variables), evaluated by
+    liggghts-epb itself: the values a bench lever scales (rho, kn, kt, skin,
+    the scene's g = 98.1 / lambda) are the decks' own, not copies of them."""
+    import subprocess
+    deck = ["units si", "atom_style sphere", "region box block 0 1 -1 1 0 1 units box", "create_box 4 box",
+            *(["include ${decks}/common/scene.in"] if "scene" in variables else []),
+            "include ${decks}/common/material.in", "include ${decks}/common/slab.in",
+            'print "deck defaults:' + "".join(f" ${{{n}}}" for n in names) + '"']
+    p = subprocess.run(liggghts_command(exe, "/dev/stdin", variables, "none"), input="\n".join(deck) + "\n",
+                       capture_output=True, text=True)
+    line = next((l for l in p.stdout.splitlines() if l.startswith("deck defaults:")), None)
+    if p.returncode != 0 or line is None:
+        errors = [l for l in (p.stdout + p.stderr).splitlines() if l.startswith("ERROR")]
+        raise RuntimeError(f"deck defaults of {' '.join(names)}: {errors[-1] if errors else f'exit {p.returncode}'}")
+    return dict(zip(names, map(float, line.split()[2:])))
+
+
 def friction_of(run):
     """The friction a run's folder is named for, as written there: '0.5' of
     tunnel_mu0.5 or shear_mu0.5 (post/run_demo.py, run_calibration.py) and

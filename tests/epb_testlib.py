@@ -83,6 +83,13 @@ def run(deck, variables, np=1, cwd=None, timeout=900, expect_ok=True):
     return p.returncode, text
 
 
+def deck_defaults(*names, **variables):
+    """The decks' defaults of names (epb_post.deck_defaults on the suite's
+    engine), in order: the values a test scales or checks against."""
+    values = epb_post.deck_defaults(EXE, names, variables)
+    return tuple(values[n] for n in names)
+
+
 def thermo_blocks(text):
     """Every thermo table of a log, as a list of {column: [values]}."""
     blocks, cols, rows = [], None, []

@@ -36,7 +36,7 @@ import pathlib
 import shutil
 import sys
 
-from epb_testlib import DECKS, check, history, main_np, run, workdir
+from epb_testlib import DECKS, check, deck_defaults, history, main_np, run, workdir
 
 NP = main_np()
 MODES = ("tunnel", "walls", "shear", "slump", "errors")
@@ -144,7 +144,7 @@ def tunnel():
 
 def walls():
     case = tiny_drive()
-    skin = 0.0015  # decks/common/slab.in
+    skin, = deck_defaults("skin")
     runs = {}
     for name, extra in (("mesh", {"walls": "mesh"}), ("mesh, skin x1.1", {"walls": "mesh", "skin": 1.1 * skin}),
                         ("planes", {"walls": "planes"})):

@@ -23,10 +23,11 @@ must agree exactly)."""
 import math
 import re
 
-from epb_testlib import ROOT, check, close, main_np, run, thermo_blocks
+from epb_testlib import ROOT, check, close, deck_defaults, main_np, run, thermo_blocks
 
 NP = main_np()
-RHO, KN, T, D50, G = 2600.0, 1.5e8, 1.0, 0.0076, 98.1
+RHO, KN, T, D50 = deck_defaults("rho", "kn", "thickness", "d50")
+G = 98.1  # tests/decks/damped_discs.in's g
 ALPHAS = {"0": 0.0, "1": 0.1, "3": 0.3, "7": 0.7}
 STEPS = 4000
 

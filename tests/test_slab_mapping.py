@@ -7,10 +7,11 @@
 3. out-of-plane motion stays exactly zero."""
 import math
 
-from epb_testlib import ROOT, check, close, main_np, make_box, make_packing, run, thermo_blocks, workdir
+from epb_testlib import (ROOT, check, close, deck_defaults, main_np, make_box, make_packing, run, thermo_blocks,
+                         workdir)
 
 NP = main_np()
-RHO, KN, T = 2600.0, 1.5e8, 1.0
+RHO, KN, T = deck_defaults("rho", "kn", "thickness")
 
 
 def collision():

@@ -24,7 +24,7 @@ import sys
 
 import numpy as np
 
-from epb_testlib import DECKS, POST, ROOT, check, main_np, make_packing, run, thermo_blocks, workdir
+from epb_testlib import DECKS, POST, ROOT, check, deck_defaults, main_np, make_packing, run, thermo_blocks, workdir
 
 sys.path.insert(0, str(POST))
 import epb_post  # noqa: E402
@@ -33,8 +33,7 @@ import slump_results  # noqa: E402
 
 NP = main_np()
 MODE = next(a for a in sys.argv[1:] if a in ("energy", "stiff"))
-KN, KT = 1.5e8, 1.0e8
-G = 9.81
+KN, KT, G = deck_defaults("kn", "kt", "g")  # the slump's g: decks/common/slab.in's
 
 
 def finite_table(blocks, what):
@@ -172,9 +171,9 @@ def tunnel_stiff(ground):
         # all turned into its kinetic energy; plus 10x the advance rate.  A
         # numerical blow-up grows without bound (NaN or km/s).
         sc = epb_post.read_scene(out)
-        g = 98.1 / sc["lambda"]
-        force = 2600 / 1.196 * g * sc["surface_z"] * sc["d50"] * 1.0
-        m50 = 2600 * math.pi * (sc["d50"] / 2) ** 2
+        g, rho, t = deck_defaults("g", "rho", "thickness", scene="tiny")
+        force = rho / 1.196 * g * sc["surface_z"] * sc["d50"] * t
+        m50 = rho * math.pi * (sc["d50"] / 2) ** 2 * t
         energy = 4 * 0.5 * factor * KN * (force / KN) ** 2
         bound = math.sqrt(2 * energy / m50) + 10 * 0.4
         check(vmax < bound, f"largest particle speed, tunnel kn x{factor} on a ground settled at x1 [m/s]",
