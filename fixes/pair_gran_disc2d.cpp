@@ -61,7 +61,8 @@ const int TOUCH_FLAGS =
 
 }  // namespace
 
-PairGranDisc2d::PairGranDisc2d(LAMMPS *lmp) : PairGranProxy(lmp), ntypes_row_(0), announced_(false), sleep_(nullptr) {}
+PairGranDisc2d::PairGranDisc2d(LAMMPS *lmp)
+    : PairGranProxy(lmp), ntypes_row_(0), announced_(false), sleep_(nullptr) {}
 
 void PairGranDisc2d::settings(int narg, char **arg) {
   if (narg != 0)

@@ -6,8 +6,11 @@ areas pi r^2, the 2D model's measure.  Readers take LIGGGHTS text dumps
 """
 import csv
 import pathlib
+import re
 
 import numpy as np
+
+DECKS = pathlib.Path(__file__).resolve().parent.parent / "decks"
 
 
 def mpi_prefix(np_):
@@ -19,11 +22,57 @@ def mpi_prefix(np_):
     return ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(np_)]
 
 
+def liggghts_command(exe, deck, variables, log, np_=1, wrapper=()):
+    """The command line that runs liggghts-epb (exe) on deck on np_ ranks,
+    its log in log, with -var decks (the project's decks/) and -var NAME
+    VALUE for each of variables (a list value: one argument per element, an
+    index variable's several values).  wrapper goes between mpirun and the
+    engine (the tests' stdbuf)."""
+    cmd = mpi_prefix(np_) + [*wrapper, str(exe), "-echo", "none", "-in", str(deck), "-log", str(log),
+                             "-var", "decks", str(DECKS)]
+    for k, v in variables.items():
+        cmd += ["-var", k] + ([str(x) for x in v] if isinstance(v, (list, tuple)) else [str(v)])
+    return cmd
+
+
+def deck_defaults(exe, names, variables):
+    """{NAME: float} for the deck variables names as a deck sees them after
+    its common includes (decks/common/scene.in when variables name a scene,
+    then material.in and slab.in; -var for each of variables), evaluated by
+    liggghts-epb itself: the values a bench lever scales (rho, kn, kt, skin,
+    the scene's g = 98.1 / lambda) are the decks' own, not copies of them."""
+    import subprocess
+    deck = ["units si", "atom_style sphere", "region box block 0 1 -1 1 0 1 units box", "create_box 4 box",
+            *(["include ${decks}/common/scene.in"] if "scene" in variables else []),
+            "include ${decks}/common/material.in", "include ${decks}/common/slab.in",
+            'print "deck defaults:' + "".join(f" ${{{n}}}" for n in names) + '"']
+    p = subprocess.run(liggghts_command(exe, "/dev/stdin", variables, "none"), input="\n".join(deck) + "\n",
+                       capture_output=True, text=True)
+    line = next((l for l in p.stdout.splitlines() if l.startswith("deck defaults:")), None)
+    if p.returncode != 0 or line is None:
+        errors = [l for l in (p.stdout + p.stderr).splitlines() if l.startswith("ERROR")]
+        raise RuntimeError(f"deck defaults of {' '.join(names)}: {errors[-1] if errors else f'exit {p.returncode}'}")
+    return dict(zip(names, map(float, line.split()[2:])))
+
+
+def friction_of(run):
+    """The friction a run's folder is named for, as written there: '0.5' of
+    tunnel_mu0.5 or shear_mu0.5 (post/run_demo.py, run_calibration.py) and
+    of ..._mu_soil0.5_seed1 (bench/error_vs_time.py); None for another name."""
+    m = re.search(r"mu(?:_soil)?([0-9.]+)(?:_seed[0-9]+)?$", pathlib.Path(run).name)
+    return m.group(1) if m else None
+
+
+def read_scene(run):
+    """A tunnel run's scene.csv (decks/tunnel/in.tunnel: lambda, diameter,
+    axis_z, surface_z, ..., particles, d50) as {name: float}."""
+    return {k: float(v[0]) for k, v in read_csv(pathlib.Path(run) / "scene.csv").items()}
+
+
 def deck_variables(pairs):
     """{NAME: VALUE} from NAME=VALUE strings (deck variables passed on by the
     drivers); a pair without a deck variable's name or a value raises
     ValueError naming it."""
-    import re
     out = {}
     for kv in pairs:
         name, eq, value = kv.partition("=")
@@ -76,18 +125,25 @@ def read_snapshot(lines, start):
     return out
 
 
+CONTACT_COLUMNS = ("x1", "z1", "x2", "z2", "id1", "id2", "fx", "fz")
+
+
 def read_contacts(path):
-    """The contacts of a `dump local` of `compute pair/gran/local pos force`
-    (decks/tunnel/in.tunnel: x1 z1 x2 z2 fx fz), as six numpy arrays."""
+    """The contacts of a `dump local` of `compute pair/gran/local pos id
+    force` (decks/tunnel/in.tunnel: x1 z1 x2 z2 id1 id2 fx fz), as {column:
+    numpy array}; a dump of the deck before it wrote the ids (x1 z1 x2 z2 fx
+    fz) reads without id1 and id2."""
     lines = pathlib.Path(path).read_text().splitlines()
     if not lines or not lines[0].startswith("ITEM: TIMESTEP"):
         raise ValueError(f"{path}: not a LIGGGHTS local dump (no 'ITEM: TIMESTEP')")
     head = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ENTRIES"))
     n = int(lines[3])
-    c = np.array([l.split() for l in lines[head + 1:head + 1 + n]], dtype=float).reshape(n, -1) if n else np.zeros((0, 6))
-    if c.shape[1] != 6:
-        raise ValueError(f"{path}: {c.shape[1]} columns per contact, expected 6 (x1 z1 x2 z2 fx fz)")
-    return tuple(c[:, k] for k in range(6))
+    ncol = len(lines[head].split()) - 2
+    names = CONTACT_COLUMNS if ncol == 8 else tuple(c for c in CONTACT_COLUMNS if not c.startswith("id"))
+    if ncol != len(names):
+        raise ValueError(f"{path}: {ncol} columns per contact, expected 8 ({' '.join(CONTACT_COLUMNS)})")
+    c = np.array([l.split() for l in lines[head + 1:head + 1 + n]], dtype=float).reshape(n, ncol)
+    return {name: c[:, k] for k, name in enumerate(names)}
 
 
 def area_below(zc, r, t):
