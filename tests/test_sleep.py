@@ -103,7 +103,7 @@ def tunnel():
     check(not near, f"rows with a sleeper nearer the machine than {DISTANCE} m (prototype)", "none", near[:5])
     # the sleepers of the field dump at face 0.6 m, from the machine: the
     # tunnel's strip back from the face plus the cap (scene.csv)
-    sc = {k: v[0] for k, v in epb_post.read_csv(out / "scene.csv").items()}
+    sc = epb_post.read_scene(out)
     front = 0.6 * sc["lambda"] + sc["cap_depth"]
     p = epb_post.read_dump(out / "field_0.6.dump")
     asleep = p["v_asleep_atom"] == 1.0
