@@ -47,6 +47,14 @@ Levers (the value multiplies the default, except dt_frac and ranks):
            its errors are in prototype units (x/d, mm / lambda), so grounds
            of different particle counts compare.
   ranks    MPI ranks (mpirun -np)                                 1 (ref) 2
+  sleep_force, sleep_distance, sleep_still  (tunnel) the sleeping far field
+           (fix far_field_sleep, -var sleep on) with one of its settings at
+           the value (absolute), the others at the deck's defaults; 0 is
+           sleep off, the reference.  The table adds the mean share of
+           particles asleep over the drive's history rows.
+           sleep_force [weights]          0 (ref) 4 2 1
+           sleep_distance [prototype m]   0 (ref) 0.6 0.3 0.15
+           sleep_still [d50]              0 (ref) 0.08 0.02 0.005
 The inertial number I = strain rate x d50 x sqrt(rho / p) is printed per
 setting: strain rate = shear rate (shear), advance speed / diameter (tunnel,
 p = the geostatic stress at the axis); not defined for the slump.
@@ -70,7 +78,8 @@ import slump_results  # noqa: E402
 import tunnel_results  # noqa: E402
 
 LADDERS = {"dt_frac": [0.05, 0.1, 0.2, 0.3], "rho": [1, 10, 100], "kn": [1, 0.1, 0.01], "rate": [1, 2, 4, 8],
-           "skin": [1, 2, 4], "ranks": [1, 2], "size_scale": [1.0, 1.5, 2.0]}
+           "skin": [1, 2, 4], "ranks": [1, 2], "size_scale": [1.0, 1.5, 2.0],
+           "sleep_force": [0, 4, 2, 1], "sleep_distance": [0, 0.6, 0.3, 0.15], "sleep_still": [0, 0.08, 0.02, 0.005]}
 # the levers a scene's deck has (size_scale only where the metric is in the
 # prototype's units: the shear and slump specimens are sized in metres and
 # read in d50, so larger discs there change the specimen, not its resolution;
@@ -117,6 +126,8 @@ def variables(a, value):
         v["skin"] = base["skin"] * value
     elif a.lever == "size_scale":
         v["size_scale"] = value
+    elif a.lever.startswith("sleep_") and value > 0:
+        v.update({"sleep": "on", a.lever: value})
     return v
 
 
@@ -139,6 +150,13 @@ def particles(out):
     """Particles of the run's last timed loop (its log's "Loop time ... with N atoms")."""
     loops = re.findall(r"Loop time of .* with (\d+) atoms", (out / "log.lammps").read_text())
     return int(loops[-1]) if loops else 0
+
+
+def asleep_share(out):
+    """Mean share of the particles asleep over a tunnel run's history rows
+    (0 with sleep off)."""
+    rows = epb_post.read_csv(out / "history.csv")
+    return float(np.mean(np.asarray(rows["asleep"], float) / np.asarray(rows["particles"], float)))
 
 
 def measure(a, out, v):
@@ -293,10 +311,11 @@ def main(argv=None):
         ground_wall = None
         if a.scene == "tunnel" and a.lever == "size_scale":
             v["ground"], ground_wall = ground_for(a, value, out, np_)
-        walls, runs, realizations, failed = [], [], [], None
+        walls, runs, realizations, failed, run_dirs = [], [], [], None, []
         for seed in range(1, a.seeds + 1):
             run_dir = out / (f"{a.scene}_{a.lever}_{value:g}" + "".join(f"_{k}{x}" for k, x in a.set.items())
                              + f"_seed{seed}")
+            run_dirs.append(run_dir)
             wall, failed = run(a.exe, a.scene, realization(a, v, seed), run_dir, np_)
             walls.append(wall)
             if failed:
@@ -319,6 +338,8 @@ def main(argv=None):
                for k in runs[0]}
         wall = sum(walls) / len(walls)
         info = {"particles": n} if ground_wall is None else {"particles": n, "ground_wall_s": round(ground_wall, 1)}
+        if a.lever.startswith("sleep_"):
+            info["asleep_share"] = round(float(np.mean([asleep_share(d) for d in run_dirs])), 3)
         rows.append((value, wall, m, inertial, curve_errors(curves, ref_curves) if curves else {}, info))
         sems.append(sem)
         print(f"{a.scene} {a.lever} {value:g}: wall {wall:.1f} s per run, " +
