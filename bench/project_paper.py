@@ -28,6 +28,14 @@ the time step grows with the disc size, and the simulated time of falling,
 settling and plate travel shrinks with lambda under N g), run at that log's
 own rate per rank.  The lambda scaling of the simulated time is assumed, not
 measured.
+
+--sleep CSV --sleep-value V (the CSV of an error_vs_time.py tunnel ladder of a
+sleep lever, e.g. tunnel_sleep_force.csv) adds, for each source, the case with
+the sleeping far field at that setting: its rate times the ladder's measured
+speed-up, wall(sleep off) / wall(V), at the ladder's own scene (the CSV's
+asleep_share says how much of it slept).  A paper-scale ground has more far
+field per machine than the scene measured, so this is a lower bound on its
+gain, not a measurement of it.
 """
 import argparse
 import csv
@@ -108,7 +116,11 @@ def main(argv=None):
     ap.add_argument("--out", type=pathlib.Path, default=None, help="CSV (default: beside --ranks / --peers)")
     ap.add_argument("--ground-log", type=pathlib.Path, help="log.ground of a smaller scene's ground")
     ap.add_argument("--ground-scene", default="small", choices=["small", "tiny"], help="the scene of --ground-log")
+    ap.add_argument("--sleep", type=pathlib.Path, help="CSV of an error_vs_time.py tunnel sleep_* ladder")
+    ap.add_argument("--sleep-value", type=float, help="the ladder's setting to project (with --sleep)")
     a = ap.parse_args(argv)
+    if (a.sleep is None) != (a.sleep_value is None):
+        sys.exit("project_paper.py: --sleep and --sleep-value go together")
     if a.contact_path:
         sources = contact_path_rates(a.contact_path)
         eff_file = a.contact_path
@@ -123,6 +135,11 @@ def main(argv=None):
         eff = efficiency_from_ranks(a.ranks) if a.ranks else efficiency_from_peers(a.peers)
         eff_source = "tunnel ranks ladder" if a.ranks else "peers scenes"
         sources = [("", rate_per_rank(logs), eff, eff_source, f"{len(logs)} logs")]
+    if a.sleep:
+        gain, share = sleep_speedup(a.sleep, a.sleep_value)
+        print(f"sleeping far field: speed-up {gain:.2f} at {a.sleep_value:g}, {100 * share:.0f} % asleep ({a.sleep})")
+        sources += [(f"{label}, sleep {a.sleep_value:g}", per_rank * gain, eff, eff_source, what)
+                    for label, per_rank, eff, eff_source, what in sources]
     rows = []
     for label, per_rank, eff, eff_source, what in sources:
         rows += projection_rows(a, label, per_rank, eff, eff_source)
@@ -135,6 +152,18 @@ def main(argv=None):
         print("| paper-scale ground | cores | hours |\n|---|---|---|")
         for cores, hours in ground_rows:
             print(f"| {a.ground_scene} ground's log scaled | {cores} | {hours:.1f} |")
+
+
+def sleep_speedup(path, value):
+    """(wall(sleep off) / wall(value), mean share asleep) of a sleep ladder's CSV."""
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    lever = next(iter(rows[0]))
+    ref = next((r for r in rows if float(r[lever]) == 0), None)
+    got = next((r for r in rows if float(r[lever]) == value and r["wall_s"] and r.get("asleep_share") != "failed"), None)
+    if not lever.startswith("sleep_") or ref is None or got is None:
+        sys.exit(f"project_paper.py: --sleep {path} needs a sleep_* ladder with rows for 0 and {value:g}")
+    return float(ref["wall_s"]) / float(got["wall_s"]), float(got["asleep_share"])
 
 
 def contact_path_rates(path):

@@ -4,6 +4,7 @@ slump tests for friction 0.5, 0.3, 0.1 and 0, then their plots (Fig. 1, 2).
 Finished runs are skipped.
 
   run_calibration.py --exe build/liggghts-epb [--out runs/calibration] [--np 1] [--side-by-side 2]
+  run_calibration.py --exe build/liggghts-epb --out runs/calibration_pfc --var model=pfc   # the PFC-like model
   run_calibration.py --exe build/liggghts-epb --out runs/slump_paper --tests slump \
       --slump-width 0.2 --slump-height 0.4 --slump-floor 3.0 --side-by-side 2   # the paper-like column
 
@@ -32,7 +33,13 @@ def main(argv=None):
     ap.add_argument("--slump-height", type=float, default=0.16, help="[m] column height")
     ap.add_argument("--slump-floor", type=float, default=1.5, help="[m] half length of the slump's floor")
     ap.add_argument("--tests", default="shear,slump", help="which tests: shear, slump or both")
+    ap.add_argument("--var", action="append", default=[],
+                    help="NAME=VALUE: a deck variable for every run (e.g. model=pfc); repeat for more")
     a = ap.parse_args(argv)
+    try:
+        common = epb_post.deck_variables(a.var)
+    except ValueError as e:
+        ap.error(f"--var {e}")
     if a.np < 1 or a.side_by_side < 1:
         ap.error(f"--np {a.np} --side-by-side {a.side_by_side}: both must be >= 1")
     tests = a.tests.split(",")
@@ -51,7 +58,7 @@ def main(argv=None):
             run = out / f"{kind}_mu{mu}"
             done = run / ("shear.csv" if kind == "shear" else "slump.dump")
             if not done.exists():
-                jobs.append((kind, mu, deck, dict(extra, out=run, mu_soil=mu, python=PY), run))
+                jobs.append((kind, mu, deck, dict(extra, **common, out=run, mu_soil=mu, python=PY), run))
             runs.append(run)
 
     def one(job):

@@ -34,7 +34,8 @@ def main():
     here = pathlib.Path(__file__).resolve().parent
     runs = [["test_slab_mapping.py", "--np", "1"], ["test_zone.py", "--np", "1"],
             ["test_extreme.py", "slump", "--np", "1"], ["test_fix_errors.py", "unfix", "--np", "1"],
-            ["test_tunnel.py", "invariants", "--np", "1", "--ground", str(GROUND)]]
+            ["test_tunnel.py", "invariants", "--np", "1", "--ground", str(GROUND)],
+            ["test_sleep.py", "block", "--np", "1"], ["test_sleep.py", "tunnel", "--np", "1", "--ground", str(GROUND)]]
     for args in runs:
         p = subprocess.run([sys.executable, str(here / args[0])] + args[1:], env=env, capture_output=True, text=True)
         text = p.stdout + p.stderr

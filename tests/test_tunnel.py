@@ -292,6 +292,30 @@ def refusals():
                   "there" if said else "none")
         dumps = sorted(p.name for p in out.glob("field_*.dump"))
         check(not dumps, f"field dumps written ({extra})", "none", dumps)
+    old_restart_refused()
+
+
+def old_restart_refused():
+    """A restart whose chamber_delete record is of the older version (no
+    version field: it starts with the target area, >= 0) is refused in one
+    line, not read as the servo's state.  The record follows the fix's style
+    name in the file: its size (int), then its values, the version first."""
+    first = workdir("tunnel_versioned")
+    run(DECKS / "tunnel/in.tunnel", dict(CASE, out=first, milestones=[0.45]), np=NP, cwd=first)
+    data = bytearray((first / "tunnel_end.restart").read_bytes())
+    at = data.find(b"chamber_delete\0") + len(b"chamber_delete\0") + 4
+    version = np.frombuffer(bytes(data[at:at + 8]), dtype=np.float64)[0]
+    check(version == -2.0, "chamber_delete's restart record version in the file", -2.0, version)
+    data[at:at + 8] = np.float64(0.001).tobytes()  # what a version-1 record starts with: the target area
+    (first / "old.restart").write_bytes(bytes(data))
+    out = workdir("tunnel_old_restart")
+    shutil.copy(first / "resume.in", out / "resume.in")
+    rc, text = run(DECKS / "tunnel/in.tunnel", dict(CASE, out=out, resume=1, restart_file=first / "old.restart",
+                                                    milestones=[0.6]), np=NP, cwd=out, timeout=120, expect_ok=False)
+    errors = [l for l in text.splitlines() if l.startswith("ERROR")]
+    want = "restart record is of an older version"
+    check(rc != 0 and errors and want in errors[0], "resuming from a restart with a version-1 chamber_delete record",
+          f"one ERROR line with '{want}'", errors[0] if errors else f"rc {rc}, no ERROR line")
 
 
 if __name__ == "__main__":
