@@ -90,6 +90,20 @@ def drive(name, **extra):
     return out
 
 
+def ground_positions(path):
+    """{id: (x, z)} of the Atoms section of a LIGGGHTS data file (id type
+    diameter density x y z ...)."""
+    lines = path.read_text().splitlines()
+    start = lines.index("Atoms") + 2
+    out = {}
+    for line in lines[start:]:
+        parts = line.split()
+        if not parts:
+            break
+        out[int(parts[0])] = (float(parts[4]), float(parts[6]))
+    return out
+
+
 def tunnel():
     out = drive("sleep_tunnel")
     rows = history(out)
@@ -115,6 +129,14 @@ def tunnel():
           f">= {DISTANCE}", f"{gap.min():.4g}")
     flags = set(np.unique(p["v_asleep_atom"]).tolist())
     check(flags <= {0.0, 1.0}, "values of the per-atom flag", "0 or 1", sorted(flags))
+    # the discs of the observation circles never sleep (the deck records
+    # their mean displacement): those inside a circle in the ground as read
+    ground = ground_positions(GROUND / "ground.data")
+    circles = [(sc["obs_x"], sc[f"obs_{k}_z"]) for k in "abc"]
+    watched = {i for i, (x, z) in ground.items() if any(np.hypot(x - cx, z - cz) < sc["obs_r"] for cx, cz in circles)}
+    asleep_ids = set(p["id"][asleep].astype(int).tolist())
+    check(watched and not watched & asleep_ids, f"discs of the observation circles asleep at 0.6 m (of {len(watched)})",
+          "none", sorted(watched & asleep_ids)[:5])
     vtk = epb_vtk.read_vtk(out / "vtk/particles_0.6.vtk")["point_data"]
     in_vtk = int((vtk["asleep_atom"] == 1.0).sum()) if "asleep_atom" in vtk else None
     check(in_vtk == int(asleep.sum()), "sleepers in vtk/particles_0.6.vtk (array asleep_atom, read by VTK)",
