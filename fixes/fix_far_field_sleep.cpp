@@ -134,7 +134,7 @@ FixFarFieldSleep::FixFarFieldSleep(LAMMPS *lmp, int narg, char **arg)
   extvector = 0;
   comm_forward = 1;
 
-  grow_arrays(atom->nmax);
+  FixFarFieldSleep::grow_arrays(atom->nmax);  // this class's: called from the constructor
   atom->add_callback(0);
   atom->add_callback(1);
   for (int i = 0; i < atom->nlocal; i++) {
