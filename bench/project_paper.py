@@ -32,7 +32,8 @@ measured.
 --sleep CSV --sleep-value V (the CSV of an error_vs_time.py tunnel ladder of a
 sleep lever, e.g. tunnel_sleep_force.csv) adds, for each source, the case with
 the sleeping far field at that setting: its rate times the ladder's measured
-speed-up, wall(sleep off) / wall(V), at the ladder's own scene (the CSV's
+speed-up, wall(sleep off) / wall(V), measured on the fast path (so not for
+the stock path's rows), at the ladder's own scene (the CSV's
 asleep_share says how much of it slept).  A paper-scale ground has more far
 field per machine than the scene measured, so this is a lower bound on its
 gain, not a measurement of it.
@@ -139,7 +140,8 @@ def main(argv=None):
         gain, share = sleep_speedup(a.sleep, a.sleep_value)
         print(f"sleeping far field: speed-up {gain:.2f} at {a.sleep_value:g}, {100 * share:.0f} % asleep ({a.sleep})")
         sources += [(f"{label}, sleep {a.sleep_value:g}", per_rank * gain, eff, eff_source, what)
-                    for label, per_rank, eff, eff_source, what in sources]
+                    for label, per_rank, eff, eff_source, what in sources
+                    if "stock" not in label]  # the stock pair computes every contact: nothing skipped
     rows = []
     for label, per_rank, eff, eff_source, what in sources:
         rows += projection_rows(a, label, per_rank, eff, eff_source)
