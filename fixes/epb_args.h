@@ -100,6 +100,20 @@ inline void require_unchanged(Error *error, Modify *modify, const Fix *fix, cons
     fail(error, fix, std::string("fix '") + ref_id + "' was deleted or replaced");
 }
 
+// Stops when a fix that adds forces (POST_FORCE) is defined after `fix`,
+// which needs the whole force sum; `last` says what to define last.
+inline void require_last_force_fix(Error *error, Modify *modify, const Fix *fix, const char *last) {
+  bool after = false;
+  for (int i = 0; i < modify->nfix; i++) {
+    if (modify->fix[i] == fix)
+      after = true;
+    else if (after && (modify->fmask[i] & (FixConst::POST_FORCE | FixConst::POST_FORCE_RESPA)))
+      fail(error, fix,
+           std::string("fix ") + modify->fix[i]->id + " (" + modify->fix[i]->style +
+               ") adds forces and is defined after it: define " + last + " last");
+  }
+}
+
 inline void unknown_keyword(Error *error, const Fix *fix, const char *text) {
   fail(error, fix, std::string("unknown keyword '") + text + "'");
 }

@@ -164,21 +164,9 @@ void FixFarFieldSleep::init() {
   gravity->get_gravity(acc);
   g_ = std::sqrt(acc[0] * acc[0] + acc[1] * acc[1] + acc[2] * acc[2]);
   if (!(g_ > 0.0)) fail(error, this, "needs gravity > 0: the wake threshold is a fraction of the weight");
-  require_last_force_fix();
-}
-
-// A force added after this fix would move a sleeper and be missing from the
-// unbalanced force the decisions read.
-void FixFarFieldSleep::require_last_force_fix() {
-  bool after = false;
-  for (int i = 0; i < modify->nfix; i++) {
-    if (modify->fix[i] == this)
-      after = true;
-    else if (after && (modify->fmask[i] & (POST_FORCE | POST_FORCE_RESPA)))
-      epb_args::fail(error, this,
-                     std::string("fix ") + modify->fix[i]->id + " (" + modify->fix[i]->style +
-                         ") adds forces and is defined after it: define far_field_sleep last");
-  }
+  // a force added after this fix would move a sleeper and be missing from
+  // the unbalanced force the decisions read
+  epb_args::require_last_force_fix(error, modify, this, "far_field_sleep");
 }
 
 void FixFarFieldSleep::setup_pre_force(int /*vflag*/) { full_pass_ = true; }

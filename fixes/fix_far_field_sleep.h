@@ -58,7 +58,6 @@ class FixFarFieldSleep : public Fix {
   bool near_machine(int i, double reach) const;
   bool unbalanced(int i) const;
   double distance_to_machine(int i) const;
-  void require_last_force_fix();
 
   double still_;  // [m] a particle moving less over a window may sleep
   int window_;    // [steps] displacement window (a multiple of every_)

@@ -80,15 +80,7 @@ int FixShearPlaten::setmask() { return POST_FORCE; }
 void FixShearPlaten::init() {
   // a later fix adding forces (gravity, walls, any post_force fix) would act
   // on the platen after the sum, and its force would be missing from it
-  bool after = false;
-  for (int i = 0; i < modify->nfix; i++) {
-    if (modify->fix[i] == this)
-      after = true;
-    else if (after && (modify->fmask[i] & (POST_FORCE | POST_FORCE_RESPA)))
-      epb_args::fail(error, this,
-                     std::string("fix ") + modify->fix[i]->id + " (" + modify->fix[i]->style +
-                         ") adds forces and is defined after it: define the platen last");
-  }
+  epb_args::require_last_force_fix(error, modify, this, "the platen");
 }
 
 void FixShearPlaten::setup(int vflag) { post_force(vflag); }
