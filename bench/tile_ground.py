@@ -9,23 +9,16 @@ import argparse
 import pathlib
 import sys
 
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent / "post"))
+import epb_post  # noqa: E402
+
 
 def read_atoms(path):
-    """(type, diameter, x, z) of every disc in the Atoms section of a
-    write_data file of atom_style sphere (id type diameter density x y z ...)."""
-    lines = path.read_text().splitlines()
-    start = next((i for i, l in enumerate(lines) if l.strip() == "Atoms"), None)
-    if start is None:
-        sys.exit(f"tile_ground.py: {path} has no Atoms section")
-    atoms = []
-    for line in lines[start + 2:]:
-        w = line.split()
-        if not w:
-            break
-        atoms.append((int(w[1]), float(w[2]), float(w[4]), float(w[6])))
-    if not atoms:
-        sys.exit(f"tile_ground.py: {path} holds no particles")
-    return atoms
+    """(type, diameter, x, z) of every disc of a ground's data file."""
+    try:
+        return [a[1:] for a in epb_post.read_data_atoms(path)]
+    except ValueError as e:
+        sys.exit(f"tile_ground.py: {e}")
 
 
 def main(argv=None):

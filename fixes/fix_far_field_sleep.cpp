@@ -52,7 +52,6 @@ using namespace FixConst;
 
 namespace {
 const int REF_COLUMNS = 3;                    // x, z at the window start; 1 if a full window runs
-const int EXCHANGE_VALUES = REF_COLUMNS + 1;  // plus the asleep flag
 
 double clamp_positive(double v) { return v > 0.0 ? v : 0.0; }
 }  // namespace
@@ -300,14 +299,14 @@ void FixFarFieldSleep::copy_arrays(int i, int j, int /*delflag*/) {
 
 int FixFarFieldSleep::pack_exchange(int i, double *buf) {
   for (int k = 0; k < REF_COLUMNS; k++) buf[k] = ref_[i][k];
-  buf[REF_COLUMNS] = asleep_[i];
-  return EXCHANGE_VALUES;
+  return REF_COLUMNS;
 }
 
 int FixFarFieldSleep::unpack_exchange(int nlocal, double *buf) {
   for (int k = 0; k < REF_COLUMNS; k++) ref_[nlocal][k] = buf[k];
-  asleep_[nlocal] = buf[REF_COLUMNS];
-  return EXCHANGE_VALUES;
+  // the flag is the mask's sleep bit, which the atom style unpacked first
+  asleep_[nlocal] = (atom->mask[nlocal] & sleep_bit_) ? 1.0 : 0.0;
+  return REF_COLUMNS;
 }
 
 // The asleep flag is the group's mask bit, which the restart file keeps.

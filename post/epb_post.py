@@ -105,6 +105,24 @@ def read_dump(path):
     return snaps[-1]
 
 
+def read_data_atoms(path):
+    """(id, type, diameter, x, z) of every disc in the Atoms section of a
+    write_data file of atom_style sphere (id type diameter density x y z
+    ...).  Raises ValueError naming the file when it holds none."""
+    path = pathlib.Path(path)
+    lines = path.read_text().splitlines()
+    start = next((i for i, l in enumerate(lines) if l.strip() == "Atoms"), None)
+    atoms = []
+    for line in lines[start + 2:] if start is not None else []:
+        w = line.split()
+        if not w:
+            break
+        atoms.append((int(w[0]), int(w[1]), float(w[2]), float(w[4]), float(w[6])))
+    if not atoms:
+        raise ValueError(f"{path}: no particles in an Atoms section")
+    return atoms
+
+
 def read_dump_series(path):
     """Every snapshot of a LIGGGHTS text dump, in order."""
     lines = pathlib.Path(path).read_text().splitlines()

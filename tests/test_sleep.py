@@ -90,20 +90,6 @@ def drive(name, **extra):
     return out
 
 
-def ground_positions(path):
-    """{id: (x, z)} of the Atoms section of a LIGGGHTS data file (id type
-    diameter density x y z ...)."""
-    lines = path.read_text().splitlines()
-    start = lines.index("Atoms") + 2
-    out = {}
-    for line in lines[start:]:
-        parts = line.split()
-        if not parts:
-            break
-        out[int(parts[0])] = (float(parts[4]), float(parts[6]))
-    return out
-
-
 def tunnel():
     out = drive("sleep_tunnel")
     rows = history(out)
@@ -131,7 +117,7 @@ def tunnel():
     check(flags <= {0.0, 1.0}, "values of the per-atom flag", "0 or 1", sorted(flags))
     # the discs of the observation circles never sleep (the deck records
     # their mean displacement): those inside a circle in the ground as read
-    ground = ground_positions(GROUND / "ground.data")
+    ground = {i: (x, z) for i, _, _, x, z in epb_post.read_data_atoms(GROUND / "ground.data")}
     circles = [(sc["obs_x"], sc[f"obs_{k}_z"]) for k in "abc"]
     watched = {i for i, (x, z) in ground.items() if any(np.hypot(x - cx, z - cz) < sc["obs_r"] for cx, cz in circles)}
     asleep_ids = set(p["id"][asleep].astype(int).tolist())
