@@ -47,6 +47,18 @@ Levers (the value multiplies the default, except dt_frac and ranks):
            its errors are in prototype units (x/d, mm / lambda), so grounds
            of different particle counts compare.
   ranks    MPI ranks (mpirun -np)                                 1 (ref) 2
+  local_damping  (ground) alpha of fix local_damping while the layers are
+           made (absolute)                                  0 (ref) 0.1 0.3 0.7
+           With --fast-set the settings after the reference also get
+           other deck variables: the reference can be today's deck and the
+           others a quick generation (finer settle check, faster plate,
+           plane walls); a value may repeat the reference's (0,0,0.1: the
+           second 0 is the quick generation without damping), and the
+           table's fast_set column says which rows had it.  The ground's
+           table adds its total steps.
+  ke_tol_layer  (ground) the at-rest test of the settles between a layer's
+           stages, in N m50 g d50 (absolute; the finished ground settles
+           to ke_tol 1e-6 on every setting)          1e-6 (ref) 1e-5 1e-4
   sleep_force, sleep_distance, sleep_still  (tunnel) the sleeping far field
            (fix far_field_sleep, -var sleep on) with one of its settings at
            the value (absolute), the others at the deck's defaults; 0 is
@@ -79,6 +91,7 @@ import tunnel_results  # noqa: E402
 
 LADDERS = {"dt_frac": [0.05, 0.1, 0.2, 0.3], "rho": [1, 10, 100], "kn": [1, 0.1, 0.01], "rate": [1, 2, 4, 8],
            "skin": [1, 2, 4], "ranks": [1, 2], "size_scale": [1.0, 1.5, 2.0],
+           "local_damping": [0, 0.1, 0.3, 0.7], "ke_tol_layer": [1e-6, 1e-5, 1e-4],
            "sleep_force": [0, 4, 2, 1], "sleep_distance": [0, 0.6, 0.3, 0.15], "sleep_still": [0, 0.08, 0.02, 0.005]}
 # the levers a scene's deck has (size_scale only where the metric is in the
 # prototype's units: the shear and slump specimens are sized in metres and
@@ -86,7 +99,7 @@ LADDERS = {"dt_frac": [0.05, 0.1, 0.2, 0.3], "rho": [1, 10, 100], "kn": [1, 0.1,
 # the ground's rate and masses are not levers)
 APPLIES = {"shear": {"dt_frac", "rho", "kn", "rate", "skin", "ranks"},
            "slump": {"dt_frac", "rho", "kn", "rate", "skin", "ranks"},
-           "ground": {"dt_frac", "skin", "ranks", "size_scale"},
+           "ground": {"dt_frac", "skin", "ranks", "size_scale", "local_damping", "ke_tol_layer"},
            "tunnel": set(LADDERS)}
 BASE = {"shear": {"mu_soil": 0.5, "width": 0.1, "height": 0.05, "shear_strain": 0.15, "shear_rate": 0.5,
                   "gain": 0.5, "sigma": 1e5},
@@ -126,6 +139,8 @@ def variables(a, value):
         v["skin"] = base["skin"] * value
     elif a.lever == "size_scale":
         v["size_scale"] = value
+    elif a.lever in ("local_damping", "ke_tol_layer"):
+        v[a.lever] = value
     elif a.lever.startswith("sleep_") and value > 0:
         v.update({"sleep": "on", a.lever: value})
     return v
@@ -150,6 +165,11 @@ def particles(out):
     """Particles of the run's last timed loop (its log's "Loop time ... with N atoms")."""
     loops = re.findall(r"Loop time of .* with (\d+) atoms", (out / "log.lammps").read_text())
     return int(loops[-1]) if loops else 0
+
+
+def total_steps(out):
+    """Steps of every timed loop of a run (its log's "Loop time ... for N steps")."""
+    return sum(int(n) for n in re.findall(r"Loop time of .* for (\d+) steps", (out / "log.lammps").read_text()))
 
 
 def asleep_share(out):
@@ -288,12 +308,15 @@ def main(argv=None):
                     help="ground scene, and the tunnel's grounds of the size_scale lever: layers")
     ap.add_argument("--milestone", type=float, default=1.4, help="tunnel: advance [prototype m] of the profile")
     ap.add_argument("--set", default="", help="deck variables for every run, NAME=VALUE,... (e.g. width=0.3)")
+    ap.add_argument("--fast-set", default="",
+                    help="deck variables for every setting but the first (the reference), NAME=VALUE,...")
     ap.add_argument("--out", type=pathlib.Path, default=ROOT / "runs/bench")
     a = ap.parse_args(argv)
     try:
         a.set = epb_post.deck_variables(a.set.split(",")) if a.set else {}
+        a.fast_set = epb_post.deck_variables(a.fast_set.split(",")) if a.fast_set else {}
     except ValueError as e:
-        sys.exit(f"error_vs_time.py: --set {e}")
+        sys.exit(f"error_vs_time.py: --set/--fast-set {e}")
     if a.lever not in APPLIES[a.scene]:
         sys.exit(f"error_vs_time.py: --lever {a.lever} does not apply to --scene {a.scene} "
                  f"(its levers: {', '.join(sorted(APPLIES[a.scene]))})")
@@ -307,6 +330,9 @@ def main(argv=None):
     rows, sems, ref_curves, failures, floor = [], [], None, [], {}
     for value in ladder:
         v = variables(a, value)
+        fast = bool(a.fast_set) and bool(rows or failures)
+        if fast:
+            v.update(a.fast_set)
         np_ = int(value) if a.lever == "ranks" else a.np
         ground_wall = None
         if a.scene == "tunnel" and a.lever == "size_scale":
@@ -314,7 +340,7 @@ def main(argv=None):
         walls, runs, realizations, failed, run_dirs = [], [], [], None, []
         for seed in range(1, a.seeds + 1):
             run_dir = out / (f"{a.scene}_{a.lever}_{value:g}" + "".join(f"_{k}{x}" for k, x in a.set.items())
-                             + f"_seed{seed}")
+                             + ("_fast" if fast else "") + f"_seed{seed}")
             run_dirs.append(run_dir)
             wall, failed = run(a.exe, a.scene, realization(a, v, seed), run_dir, np_)
             walls.append(wall)
@@ -338,6 +364,10 @@ def main(argv=None):
                for k in runs[0]}
         wall = sum(walls) / len(walls)
         info = {"particles": n} if ground_wall is None else {"particles": n, "ground_wall_s": round(ground_wall, 1)}
+        if a.fast_set:
+            info["fast_set"] = int(fast)
+        if a.scene == "ground":
+            info["steps"] = int(round(float(np.mean([total_steps(d) for d in run_dirs]))))
         if a.lever.startswith("sleep_"):
             info["asleep_share"] = round(float(np.mean([asleep_share(d) for d in run_dirs])), 3)
         rows.append((value, wall, m, inertial, curve_errors(curves, ref_curves) if curves else {}, info))
@@ -379,6 +409,9 @@ def write_outputs(a, ladder, out, rows, sems, failures, floor):
                 ("The reference's own standard error (the floor): " +
                  ", ".join(f"{k} {100 * x:.1f} %" for k, x in floor.items()) if floor else
                  "One realization: no floor measured (chaos alone moves a rerun; see bench/README.md)."))
+    if a.fast_set:
+        head += (f" Every setting after the reference also runs with "
+                 + ", ".join(f"{k} {x}" for k, x in a.fast_set.items()) + ".")
     md = [head, "", f"| {a.lever} | wall per run [s] | speed-up | " + "".join(f"{k} | " for k in ikeys)
           + " | ".join(keys) + " | " + " | ".join(f"error {k}" for k in ekeys) + " | inertial number |",
           "|---|---|---|" + "---|" * (len(ikeys) + len(keys) + len(ekeys)) + "---|"]

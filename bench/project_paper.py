@@ -26,7 +26,8 @@ adds the paper-scale ground: its particle-steps scaled by (size_scale /
 lambda)^3 (particles by (size_scale / lambda)^2; steps by size_scale / lambda:
 the time step grows with the disc size, and the simulated time of falling,
 settling and plate travel shrinks with lambda under N g), run at that log's
-own rate per rank.  The lambda scaling of the simulated time is assumed, not
+own rate per rank (at the log's rank count; other counts move it by the
+2-rank efficiency).  The lambda scaling of the simulated time is assumed, not
 measured.
 
 --sleep CSV --sleep-value V (the CSV of an error_vs_time.py tunnel ladder of a
@@ -95,12 +96,21 @@ def ground_projection(exe, log, scene, eff, cores):
         sys.exit(f"project_paper.py: --ground-log {log}: no such file")
     work, time_ranks = loop_work([log])
     per_rank = work / time_ranks
+    procs = {int(p) for _, p, _, _ in LOOP.findall(log.read_text())}
+    if len(procs) != 1:
+        sys.exit(f"project_paper.py: --ground-log {log} mixes rank counts {sorted(procs)}")
+    ranks, = procs
     s = epb_post.deck_defaults(exe, ["lambda", "size_scale"], {"scene": scene})
     lam, size = s["lambda"], s["size_scale"]
     factor = (size / lam) ** 3
-    print(f"ground ({scene}, {log}): {work:.3g} particle-steps at {per_rank / 1e6:.2f} M/s per rank; "
-          f"paper scale x (size_scale {size:g} / lambda {lam:g})^3 = x{factor:.0f}")
-    return [(c, work * factor / (per_rank * c * (1.0 if c == 1 else eff)) / 3600) for c in cores]
+    print(f"ground ({scene}, {log}): {work:.3g} particle-steps at {per_rank / 1e6:.2f} M/s per rank on {ranks} "
+          f"rank(s); paper scale x (size_scale {size:g} / lambda {lam:g})^3 = x{factor:.0f}")
+
+    # the rate per rank holds at the log's own rank count; other counts move
+    # it by the 2-rank efficiency (1 on one rank)
+    def efficiency(c):
+        return 1.0 if c == 1 else eff
+    return [(c, work * factor / (per_rank * c * efficiency(c) / efficiency(ranks)) / 3600) for c in cores]
 
 
 def main(argv=None):

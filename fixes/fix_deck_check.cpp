@@ -3,7 +3,7 @@
 // deck's name, the variable and the value (LIGGGHTS's own variable errors
 // name neither the deck nor the user's input).
 //
-//   fix ID all deck_check DECK NAME VALUE [gt|ge|lt|le LIMIT] ... [integer yes|no]
+//   fix ID all deck_check DECK NAME VALUE [gt|ge|lt|le LIMIT] ... [integer yes|no] [hint TEXT]
 //   fix ID all deck_check DECK NAME WORD one_of WORD1|WORD2|...
 //   fix ID all deck_check DECK files STEP PATH ...
 
@@ -63,8 +63,12 @@ FixDeckCheck::FixDeckCheck(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, a
   if (narg < 6 || (narg - 6) % 2 != 0)
     error->all(FLERR,
                "fix deck_check: usage: fix ID group deck_check DECK NAME VALUE [gt|ge|lt|le LIMIT] ... "
-               "[integer yes|no] | DECK NAME WORD one_of WORD1|WORD2...");
+               "[integer yes|no] [hint TEXT] | DECK NAME WORD one_of WORD1|WORD2...");
   const std::string where = std::string("deck ") + arg[3] + ": '" + arg[4] + "'";
+  // hint TEXT: what to change, for a value the deck computed rather than read
+  std::string hint;
+  for (int i = 6; i < narg; i += 2)
+    if (strcmp(arg[i], "hint") == 0) hint = std::string(": ") + arg[i + 1];
   if (narg == 8 && strcmp(arg[6], "one_of") == 0) {
     if (!is_one_of(arg[5], arg[7]))
       error->all(FLERR, (where + " must be " + arg[7] + ", got '" + arg[5] + "'").c_str());
@@ -74,6 +78,7 @@ FixDeckCheck::FixDeckCheck(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, a
   if (!parse(arg[5], value))
     error->all(FLERR, (where + " must be a finite number, got '" + arg[5] + "'").c_str());
   for (int i = 6; i < narg; i += 2) {
+    if (strcmp(arg[i], "hint") == 0) continue;
     if (strcmp(arg[i], "integer") == 0) {
       const bool yes = strcmp(arg[i + 1], "yes") == 0;
       if (!yes && strcmp(arg[i + 1], "no") != 0)
@@ -104,7 +109,8 @@ FixDeckCheck::FixDeckCheck(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, a
     const bool ok = cmp->holds;
     const char *sign = cmp->sign;
     if (!ok)
-      error->all(FLERR, (where + " must be " + sign + " " + arg[i + 1] + ", got '" + arg[5] + "'").c_str());
+      error->all(FLERR,
+                 (where + " must be " + sign + " " + arg[i + 1] + ", got '" + arg[5] + "'" + hint).c_str());
   }
 }
 

@@ -335,8 +335,13 @@ def conclusions(at, by_ms):
         v = {f: (at[f].s_at(0.0) / at[f].s_max() if at[f].s_max() > 0 else float("nan")) for f in fr}
         ok = all(0.3 <= v[f] <= 0.7 for f in (0.3, 0.1))
         none = [f"{f:g}" for f in fr if not at[f].s_max() > 0]
-        row("A1", t, q, v, "holds" if ok else "does not hold", "0.3..0.7 asked for friction 0.3 and 0.1"
-            + (f"; n/a where nothing settles (friction {', '.join(none)})" if none else ""))
+        # the rule reads friction 0.3 and 0.1: where either has no settlement
+        # the ratio is undefined, and no verdict can be drawn from it
+        undefined = [f"{f:g}" for f in (0.3, 0.1) if not at[f].s_max() > 0]
+        verdict = "not measured" if undefined else ("holds" if ok else "does not hold")
+        row("A1", t, q, v, verdict, "0.3..0.7 asked for friction 0.3 and 0.1"
+            + (f"; n/a where nothing settles (friction {', '.join(none)})" if none else "")
+            + (f"; undefined for friction {', '.join(undefined)}, so not judged" if undefined else ""))
     t, q = "Soil under the cutterhead settles less with conditioning", \
         "vertical displacement within D/2 below the invert, |x - face| <= D/2 [mm, + up]"
     if len(fr) >= 2:

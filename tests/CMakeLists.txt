@@ -33,6 +33,8 @@ epb_test(zone_membership_np2 test_zone.py 2 300)
 epb_test(contact_path_shear_np1 test_contact_path.py 1 600 shear)
 epb_test(contact_path_shear_np2 test_contact_path.py 2 600 shear)
 epb_test(contact_path_slump_np1 test_contact_path.py 1 600 slump)
+epb_test(contact_path_ground_walls_np1 test_contact_path.py 1 600 ground_walls)
+epb_test(contact_path_ground_walls_np2 test_contact_path.py 2 600 ground_walls)
 epb_test(contact_path_errors_np1 test_contact_path.py 1 300 errors)
 epb_test(contact_path_errors_np2 test_contact_path.py 2 300 errors)
 
@@ -76,6 +78,10 @@ endfunction()
 epb_ground_tests(tunnel test_tunnel.py invariants:1 invariants:2 ranks:1 restart:1 restart:2 restart_pressure:1
                  pressure:1 pressure:2 extend:1 extend:2 lining:1 lining:2 refusals:1)
 epb_ground_tests(contact_path test_contact_path.py tunnel:1 tunnel:2 walls:1)
+# a tiny ground straight and in two legs
+epb_test(ground_legs_np1 test_ground.py 1 600 legs)
+epb_test(ground_legs_np2 test_ground.py 2 600 legs)
+epb_test(ground_plate_stress_np1 test_ground.py 1 300 plate_stress)
 epb_ground_tests(sleep test_sleep.py tunnel:1 tunnel:2 restart:1)
 add_test(NAME stability_stiff_np1
          COMMAND ${EPB_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_stability.py stiff --np 1

@@ -17,6 +17,11 @@ stock one (LIGGGHTS's pair gran, -var contact stock), on the decks users run:
           histories part no more than the reference parts from itself at
           another neighbour skin (round-off growing in a chaotic flow), and
           the bookkeeping is exact on both
+  ground_walls  the ground deck's container as plane walls against meshes
+          (one tiny layer deposited, compacted by the plate and settled):
+          the discs' final positions part no more than the reference parts
+          from itself at another neighbour skin, and the ground's mean
+          planar void ratio agrees to the same measure
   shear   a short simple shear (frictional soil on a rough platen, servo):
           shear.csv and the specimen identical
   slump   a small slump (frictionless and frictional walls, friction 0.3):
@@ -29,17 +34,19 @@ walls mode compares the walls).  The kernel computes the stock model's arithmeti
 paths are expected to agree to the last bit, not only within a tolerance; a
 difference is reported with its largest relative size.
 
-  test_contact_path.py {tunnel|walls|shear|slump|errors} --np N [--ground DIR]
+  test_contact_path.py {tunnel|walls|ground_walls|shear|slump|errors} --np N [--ground DIR]
 """
 import filecmp
 import pathlib
 import shutil
 import sys
 
-from epb_testlib import DECKS, check, deck_defaults, history, main_np, run, workdir
+import numpy as np
+
+from epb_testlib import DECKS, check, deck_defaults, epb_post, history, main_np, run, workdir
 
 NP = main_np()
-MODES = ("tunnel", "walls", "shear", "slump", "errors")
+MODES = ("tunnel", "walls", "ground_walls", "shear", "slump", "errors")
 MODE = next((a for a in sys.argv[1:] if a in MODES), None)
 PATHS = ("stock", "fast")
 
@@ -166,6 +173,37 @@ def walls():
           f"<= 3 x the skin floor {floor:.3g} + 1e-9", f"{got:.3g}")
 
 
+def ground_walls():
+    skin, = deck_defaults("skin")
+    layer = {"scene": "tiny", "layers": 1, "settle_max": 2, "python": sys.executable}
+    grounds = {}
+    for name, extra in (("mesh", {"walls": "mesh"}), ("mesh, skin x1.1", {"walls": "mesh", "skin": 1.1 * skin}),
+                        ("mesh, skin x0.9", {"walls": "mesh", "skin": 0.9 * skin}), ("planes", {"walls": "planes"})):
+        out = workdir("ground_walls")
+        run(DECKS / "ground/in.ground", dict(layer, out=out, **extra), np=NP, cwd=out)
+        p = epb_post.read_dump(out / "ground.dump")
+        order = np.argsort(p["id"])
+        _, _, _, e_mean = epb_post.planar_void_ratio_bands(p, 5)
+        grounds[name] = (np.column_stack([p["x"][order], p["z"][order]]), e_mean)
+        shutil.rmtree(out)
+    counts = {name: len(xz) for name, (xz, _) in grounds.items()}
+    check(len(set(counts.values())) == 1, "discs in each ground", "the same count", counts)
+
+    def parting(a, b):
+        return float(np.max(np.abs(grounds[a][0] - grounds[b][0]))), abs(grounds[a][1] - grounds[b][1])
+    # the floor: how far the reference parts from itself when only round-off
+    # differs (two neighbour skins), the larger of the two
+    floor, e_floor = (max(x) for x in zip(parting("mesh", "mesh, skin x1.1"), parting("mesh", "mesh, skin x0.9")))
+    got, e_got = parting("mesh", "planes")
+    check(got <= 3 * floor + 1e-9, "largest disc position difference [m], ground container planes against meshes",
+          f"<= 3 x the skin floor {floor:.3g} + 1e-9", f"{got:.3g}")
+    # a void ratio is one number per run, so its floor from two reruns is
+    # itself noisy: 0.002 (a fifth of a tiny ground's band scatter, +/-0.01)
+    # is accepted as well
+    check(e_got <= max(3 * e_floor, 0.002), "mean planar void ratio of the ground, planes against meshes",
+          f"<= 3 x the skin floor {e_floor:.3g} or 0.002", f"{e_got:.3g}")
+
+
 def both_paths(deck, variables, files, what):
     """Run `deck` on each path and compare the files it writes."""
     outs = []
@@ -210,4 +248,4 @@ def errors():
 if __name__ == "__main__":
     if MODE is None:
         sys.exit(f"test_contact_path.py: give a mode, one of {', '.join(MODES)}")
-    {"tunnel": tunnel, "walls": walls, "shear": shear, "slump": slump, "errors": errors}[MODE]()
+    {"tunnel": tunnel, "walls": walls, "ground_walls": ground_walls, "shear": shear, "slump": slump, "errors": errors}[MODE]()

@@ -5,23 +5,36 @@ targets and settle, nothing is lost, every particle stays in the container,
 and the planar void ratio is the paper's 0.196 within what 2 300 discs allow.
 
   test_ground.py --np 2 --out DIR [--var NAME=VALUE ...] [--e-tol T]
+  test_ground.py legs --np N
+  test_ground.py plate_stress --np 1
 
 --var passes deck variables (local_damping=0.7: generation with local
 damping, doc/ground.md); --e-tol is the accepted distance of the mean planar
 void ratio from 0.196 (default 0.012).  The deck must report that the final
 settle ran without local damping.
+
+legs: the same tiny ground made straight and in two legs (stop after layer
+1, resume from its restart): on 1 rank ground.dump and ground.data are
+identical byte for byte; on several ranks (the restart deals particles out
+in another order, and round-off grows) the same disc count and mean planar
+void ratio within 0.005.
+plate_stress: a plate that needs more than plate_stress_max x the base's
+stress stops the deck with one line naming the plate stress and the remedy,
+before the plate lifts and before any ground is written.
 """
+import filecmp
 import pathlib
 import re
 import sys
 
-from epb_testlib import DECKS, POST, check, main_np, run, thermo_blocks
+from epb_testlib import DECKS, POST, check, main_np, run, thermo_blocks, workdir
 
 sys.path.insert(0, str(POST))
 import epb_post  # noqa: E402
 
 NP = main_np()
-OUT = pathlib.Path(sys.argv[sys.argv.index("--out") + 1]).resolve()
+MODE = next((a for a in sys.argv[1:] if a in ("legs", "plate_stress")), "ground")
+OUT = pathlib.Path(sys.argv[sys.argv.index("--out") + 1]).resolve() if "--out" in sys.argv else None
 LAYERS = 2
 DECK_VARS = dict(a.split("=", 1) for i, a in enumerate(sys.argv) if i > 0 and sys.argv[i - 1] == "--var")
 E_TOL = float(sys.argv[sys.argv.index("--e-tol") + 1]) if "--e-tol" in sys.argv else 0.012
@@ -59,5 +72,49 @@ def main():
           round(float(max(abs(e - e_all))), 4))
 
 
+def legs():
+    base = {"scene": "tiny", "layers": LAYERS, "python": sys.executable}
+    straight = workdir("ground_straight")
+    run(DECKS / "ground/in.ground", dict(base, out=straight), np=NP, cwd=straight, timeout=1200)
+    out = workdir("ground_legs")
+    _, text = run(DECKS / "ground/in.ground", dict(base, out=out, stop_layer=1), np=NP, cwd=out, timeout=1200)
+    stopped = [l for l in text.splitlines() if l.startswith("ground: leg stopped after layer 1/2")]
+    check(len(stopped) == 1 and not (out / "ground.dump").exists(), "the first leg: stopped after layer 1, no ground",
+          "one 'leg stopped' line, no ground.dump", f"{len(stopped)} line(s), ground.dump "
+          f"{'written' if (out / 'ground.dump').exists() else 'absent'}")
+    check((out / "layer_1.restart").is_file(), "the first leg's restart", "layer_1.restart", sorted(
+        p.name for p in out.iterdir()))
+    run(DECKS / "ground/in.ground", dict(base, out=out, resume_layer=1), np=NP, cwd=out, timeout=1200)
+    if NP == 1:
+        for name in ("ground.dump", "ground.data"):
+            same = filecmp.cmp(out / name, straight / name, shallow=False)
+            check(same, f"{name} of the ground made in two legs against the straight run", "identical",
+                  "identical" if same else "different")
+        return
+    # on several ranks the restart deals the particles out in another order,
+    # so the force sums round differently and the packing's chaos grows that
+    # into another realization: the same ground statistically
+    grounds = [epb_post.read_dump(d / "ground.dump") for d in (straight, out)]
+    check(len(grounds[0]["x"]) == len(grounds[1]["x"]), "discs, two legs against straight", len(grounds[0]["x"]),
+          len(grounds[1]["x"]))
+    (_, _, _, e_straight), (_, _, _, e_legs) = (epb_post.planar_void_ratio_bands(p, 5) for p in grounds)
+    check(abs(e_legs - e_straight) <= 0.005, "mean planar void ratio, two legs against straight",
+          f"{e_straight:.4f} +/- 0.005 (the seeds' scatter of a tiny ground)", f"{e_legs:.4f}")
+
+
+def plate_stress():
+    out = workdir("ground_plate_stress")
+    rc, text = run(DECKS / "ground/in.ground", {"scene": "tiny", "out": out, "layers": 1, "settle_max": 1,
+                                                "plate_stress_max": 0.01, "python": sys.executable},
+                   np=NP, cwd=out, expect_ok=False)
+    errors = [l for l in text.splitlines() if l.startswith("ERROR")]
+    want = "ERROR: deck ground: 'plate_stress' must be <= "
+    check(rc != 0 and len(errors) >= 1 and errors[0].startswith(want) and "use fewer layers" in errors[0],
+          "a plate stress above plate_stress_max", f"rc != 0 and '{want}... use fewer layers ...'",
+          f"rc {rc}: {errors[0] if errors else '(no ERROR line)'}")
+    check(not (out / "ground.restart").exists(), "no ground written after the refusal", "no ground.restart",
+          "ground.restart written" if (out / "ground.restart").exists() else "none")
+
+
 if __name__ == "__main__":
-    main()
+    {"ground": main, "legs": legs, "plate_stress": plate_stress}[MODE]()
