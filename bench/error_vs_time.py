@@ -59,6 +59,8 @@ Levers (the value multiplies the default, except dt_frac and ranks):
   ke_tol_layer  (ground) the at-rest test of the settles between a layer's
            stages, in N m50 g d50 (absolute; the finished ground settles
            to ke_tol 1e-6 on every setting)          1e-6 (ref) 1e-5 1e-4
+  plate_damping  (ground) alpha of fix local_damping while the plate
+           compacts and holds each layer (absolute)        0 (ref) 0.3 0.7
   sleep_force, sleep_distance, sleep_still  (tunnel) the sleeping far field
            (fix far_field_sleep, -var sleep on) with one of its settings at
            the value (absolute), the others at the deck's defaults; 0 is
@@ -92,6 +94,7 @@ import tunnel_results  # noqa: E402
 LADDERS = {"dt_frac": [0.05, 0.1, 0.2, 0.3], "rho": [1, 10, 100], "kn": [1, 0.1, 0.01], "rate": [1, 2, 4, 8],
            "skin": [1, 2, 4], "ranks": [1, 2], "size_scale": [1.0, 1.5, 2.0],
            "local_damping": [0, 0.1, 0.3, 0.7], "ke_tol_layer": [1e-6, 1e-5, 1e-4],
+           "plate_damping": [0, 0.3, 0.7],
            "sleep_force": [0, 4, 2, 1], "sleep_distance": [0, 0.6, 0.3, 0.15], "sleep_still": [0, 0.08, 0.02, 0.005]}
 # the levers a scene's deck has (size_scale only where the metric is in the
 # prototype's units: the shear and slump specimens are sized in metres and
@@ -99,7 +102,8 @@ LADDERS = {"dt_frac": [0.05, 0.1, 0.2, 0.3], "rho": [1, 10, 100], "kn": [1, 0.1,
 # the ground's rate and masses are not levers)
 APPLIES = {"shear": {"dt_frac", "rho", "kn", "rate", "skin", "ranks"},
            "slump": {"dt_frac", "rho", "kn", "rate", "skin", "ranks"},
-           "ground": {"dt_frac", "skin", "ranks", "size_scale", "local_damping", "ke_tol_layer"},
+           "ground": {"dt_frac", "skin", "ranks", "size_scale", "local_damping", "ke_tol_layer",
+                      "plate_damping"},
            "tunnel": set(LADDERS)}
 BASE = {"shear": {"mu_soil": 0.5, "width": 0.1, "height": 0.05, "shear_strain": 0.15, "shear_rate": 0.5,
                   "gain": 0.5, "sigma": 1e5},
@@ -139,7 +143,7 @@ def variables(a, value):
         v["skin"] = base["skin"] * value
     elif a.lever == "size_scale":
         v["size_scale"] = value
-    elif a.lever in ("local_damping", "ke_tol_layer"):
+    elif a.lever in ("local_damping", "ke_tol_layer", "plate_damping"):
         v[a.lever] = value
     elif a.lever.startswith("sleep_") and value > 0:
         v.update({"sleep": "on", a.lever: value})
