@@ -130,7 +130,7 @@ DECKS_VARS = {
                          "mu_deposit": "nonneg", "compact": "nonneg", "v_compact": "pos",
                          "ke_tol": "pos", "settle_max": "int1", "g": "pos", "box_top": "pos", "scene": "-",
                          "t_check": "pos", "local_damping": "nonneg", "plate_stress_max": "pos",
-                         "stop_layer": "int1", "ke_tol_layer": "pos"},
+                         "stop_layer": "int1", "ke_tol_layer": "pos", "plate_damping": "nonneg"},
     "slump/in.slump": {"col_width": "pos", "col_height": "box:pos", "lift_speed": "pos", "e_target": "pos",
                        "ke_tol": "pos", "size_scale": "box:pos", "settle_max": "int1", "g": "pos",
                        "rho": "pos", "thickness": "pos", "kn": "pos", "kt": "nonneg", "mu_soil": "nonneg",
