@@ -11,6 +11,7 @@ progress (face position, percent, ETA) from fix tunnel_advance.
   run_demo.py --exe build/liggghts-epb --scene small [--cases 0.5,0]
   run_demo.py --exe build/liggghts-epb --cases 0.5,0.3,0.1,0 --milestones 0.9,1.4,1.9 --report --calibration
   run_demo.py --exe build/liggghts-epb --runs runs/frictionless --tunnel-var machine_friction_factor=0
+  run_demo.py --exe build/liggghts-epb --scene medium --seed 2 ...   (a second realization: runs/medium_seed2)
 
 --tunnel-var NAME=VALUE (repeatable) passes a variable to every tunnel case
 (decks/tunnel/in.tunnel and decks/common/material.in list them); the report
@@ -31,6 +32,15 @@ sys.path.insert(0, str(ROOT / "post"))
 import epb_post  # noqa: E402
 
 
+# the named scenes: one deck file each
+SCENES = sorted(f.stem.removeprefix("scene_") for f in (ROOT / "decks/common").glob("scene_*.in"))
+
+
+def study_name(scene, seed):
+    """The study folder of one realization: seed 1 keeps the plain scene name."""
+    return scene if seed == 1 else f"{scene}_seed{seed}"
+
+
 def liggghts(exe, deck, cwd, variables, np=1, log="log.lammps", console=None):
     """Run a deck; with console (a path) its screen output is appended there,
     as for runs side by side, whose lines would otherwise mix."""
@@ -49,11 +59,18 @@ def liggghts(exe, deck, cwd, variables, np=1, log="log.lammps", console=None):
 
 def ground(a, run_dir):
     out = run_dir / "ground"
+    info = out / "ground_info.csv"
+    if info.exists():
+        made = epb_post.read_csv(info)
+        if int(made["seed"][0]) != a.seed or made["scene"][0] != a.scene:
+            sys.exit(f"epb demo: the ground in {out} is scene {made['scene'][0]} seed {int(made['seed'][0])}, "
+                     f"asked scene {a.scene} seed {a.seed}: use another --runs")
     if (out / "ground.restart").exists():
         print(f"epb demo: ground exists: {out}/ground.restart (delete it to regenerate)")
         return out
     wall = liggghts(a.exe, ROOT / "decks/ground/in.ground", run_dir,
-                    {"scene": a.scene, "out": out, "layers": a.layers, "python": PY},
+                    {"scene": a.scene, "out": out, "python": PY, "seed": a.seed,
+                     **({"layers": a.layers} if a.layers else {})},
                     np=a.np * a.side_by_side, log="log.ground")  # one job: all the cores the cases share
     print(f"epb demo: ground took {wall:.0f} s")
     return out
@@ -114,8 +131,10 @@ def calibration(a, run_dir):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--exe", required=True, type=epb_post.executable)
-    ap.add_argument("--scene", default="small", choices=["tiny", "small", "paper"])
-    ap.add_argument("--layers", type=int, default=0, help="ground layers (default: 15 paper, 5 otherwise)")
+    ap.add_argument("--scene", default="small", choices=SCENES, help="decks/common/scene_<name>.in")
+    ap.add_argument("--seed", type=int, default=1,
+                    help="the ground's seed: one realization; seed 1 runs in RUNS/SCENE, seed N in RUNS/SCENE_seedN")
+    ap.add_argument("--layers", type=int, default=0, help="ground layers (default: the scene's own)")
     ap.add_argument("--np", type=int, default=2, help="MPI ranks per run")
     ap.add_argument("--side-by-side", type=int, default=1,
                     help="tunnel cases run at once (each on --np ranks; 2 cases x 1 rank fills 2 cores)")
@@ -138,10 +157,11 @@ def main(argv=None):
     if reserved & set(a.tunnel_var):
         ap.error(f"--tunnel-var {', '.join(sorted(reserved & set(a.tunnel_var)))}: set by run_demo.py itself "
                  "(with --runs, --scene, --cases, --milestones)")
-    a.layers = a.layers or (15 if a.scene == "paper" else 5)
     if a.np < 1 or a.side_by_side < 1:
         ap.error(f"--np {a.np} --side-by-side {a.side_by_side}: both must be >= 1")
-    run_dir = (a.runs / a.scene).resolve()
+    if a.seed < 1 or a.layers < 0:
+        ap.error(f"--seed {a.seed} --layers {a.layers}: the seed must be >= 1 and the layers >= 0 (0: the scene's)")
+    run_dir = (a.runs / study_name(a.scene, a.seed)).resolve()
     run_dir.mkdir(parents=True, exist_ok=True)
     a.milestones = [float(m) for m in a.milestones.split(",")]
     t0 = time.time()
@@ -160,7 +180,7 @@ def main(argv=None):
                           zip(a.cases.split(","), runs) if (r / "wall_time.txt").exists())
         mid = min(a.milestones, key=lambda m: abs(m - 1.4))
         subprocess.run([PY, str(ROOT / "post/study_report.py"), str(run_dir), "--out", str(run_dir / "report"),
-                        "--milestone", f"{mid:g}",
+                        "--milestone", f"{mid:g}", "--title", f"EPB soil-conditioning study, scene {a.scene}, seed {a.seed}",
                         "--wall-times", f"tunnel cases on {a.np} ranks, {a.side_by_side} at once: {walls}"],
                        check=True)
     print(f"epb demo: finished in {time.time() - t0:.0f} s; plots in {run_dir / 'plots'}:")

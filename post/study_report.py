@@ -2,7 +2,9 @@
 """The study's report: every checkable conclusion of the paper (sections 3
 and 4), the quantity that tests it, its value for each conditioning case,
 and whether it holds at the scene size that was run.  Writes report.md,
-conclusions.csv and the figures (tunnel_results.py, plus the averaged pure
+conclusions.csv, conclusion_values.csv and study.csv (the values at full
+precision and the scene, seed and particle count, which
+post/resolution_report.py gathers across realizations and scenes) and the figures (tunnel_results.py, plus the averaged pure
 rotation rate, doc/rotation_rate.md).
 
   study_report.py STUDY_DIR [--out DIR] [--milestone 1.4] [--title TEXT]
@@ -55,6 +57,27 @@ def recorded_variables(runs):
         return "not recorded (cases run before post/run_demo.py kept tunnel_vars.txt)"
     text = next(iter(recorded.values())) or "none"
     return text + (f" (not recorded for mu {', '.join(missing)})" if missing else "")
+
+
+STUDY_COLUMNS = ["scene", "seed", "lambda", "particles", "D_over_d50", "slot_d50", "milestone", "cases",
+                 "variables", "measured", "held"]
+
+
+def ground_made(study):
+    """Scene and seed of the study's ground (decks/ground writes ground_info.csv):
+    the seed names the realization."""
+    info = study / "ground" / "ground_info.csv"
+    if not info.exists():
+        return {"scene": "not recorded", "seed": "not recorded"}
+    made = epb_post.read_csv(info)
+    return {"scene": str(made["scene"][0]), "seed": f"{made['seed'][0]:g}"}
+
+
+def slot_d50(sc):
+    """Width of one cutterhead slot in d50 (the openings share opening_ratio x D)."""
+    if "openings" not in sc:
+        return "not recorded"
+    return f"{sc['opening_ratio'] * sc['diameter'] / sc['openings'] / sc['d50']:.2f}"
 
 
 def nearest_milestone(run, want):
@@ -262,7 +285,7 @@ def conclusions(at, by_ms):
             ("S5", 0.1, "At friction 0.1 the advance erases the upheaval", "largest heave near the face [mm] by advance",
              lambda vals: vals[-1] <= vals[0] and vals[-1] < 0.5),
             ("S6", 0.0, "At friction 0 the settlement deepens and moves forward with the face",
-             "largest settlement [mm] and its x [m] by advance",
+             "largest settlement [mm] by advance (its x in the note)",
              None)):
         series = [(m, c) for m, c in sorted(by_ms.get(f, {}).items()) if c.ok()]
         if len(series) < 2:
@@ -273,14 +296,15 @@ def conclusions(at, by_ms):
             xs = [c.face / c.lam + c.x_of_s_max() * c.D / c.lam for _, c in series]
             bin_proto = series[0][1].D / 4 / series[0][1].lam  # one settlement bin
             holds = smax[-1] > smax[0] and xs[-1] > xs[0] + bin_proto
-            vals = {m: f"{s:.3g} mm at x {x:.3g} m" for (m, _), s, x in zip(series, smax, xs)}
+            vals = dict(zip((m for m, _ in series), smax))
+            where = "; its x: " + ", ".join(f"{m:g} m: {x:.3g} m" for (m, _), x in zip(series, xs))
         else:
             up = [c.max_upheaval() for _, c in series]
             holds = test(up)
-            vals = {m: f"{u:.3g}" for (m, _), u in zip(series, up)}
+            vals, where = dict(zip((m for m, _ in series), up)), ""
         row(cid, text, quantity, vals, "holds" if holds else "does not hold",
             f"friction {f:g}, values by advance [m]" + ("; moving forward means by more than one D/4 bin"
-                                                        if cid == "S6" else ""))
+                                                        if cid == "S6" else "") + where)
     # points A, B, C
     t, q = "Point A goes from upheaval (0.5) to subsidence (0)", "vertical displacement of A [mm], + up"
     if need((0.5, 0.0), "V1", t, q):
@@ -407,14 +431,26 @@ def main(argv=None):
     epb_post.write_csv(out / "conclusions.csv", ["id", "conclusion", "quantity", "values", "verdict", "note"],
                        [(i, t, q, "; ".join(f"{k:g}: {fmt(v) if not isinstance(v, str) else v}" for k, v in vals.items()),
                          verdict, note) for i, t, q, vals, verdict, note in rows])
+    # full precision, one value a row, for the reports across realizations
+    # and scenes (post/resolution_report.py)
+    epb_post.write_csv(out / "conclusion_values.csv", ["id", "key_kind", "key", "value", "verdict"],
+                       [(i, "advance_m" if i in BY_ADVANCE else "friction", f"{k:g}", repr(float(v)), verdict)
+                        for i, t, q, vals, verdict, note in rows for k, v in vals.items()
+                        if not isinstance(v, str)])
     held = sum(r[4] == "holds" for r in rows)
     measured = sum(r[4] != "not measured" for r in rows)
     sc = next(iter(at.values())).sc
+    made = ground_made(a.study)
+    epb_post.write_csv(out / "study.csv", STUDY_COLUMNS,
+                       [(made["scene"], made["seed"], f"{sc['lambda']:g}", int(sc["particles"]),
+                         f"{sc['diameter'] / sc['d50']:.2f}", slot_d50(sc), f"{a.milestone:g}",
+                         " ".join(f"{f:g}" for f in runs), variables, measured, held)])
     md = [f"# {a.title or 'EPB soil-conditioning study'}", "",
           f"Cases (interparticle friction in the conditioning zone): {', '.join(f'{f:g}' for f in runs)}. "
           f"Scene: lambda {sc['lambda']:g} (N g on a 1/N model of the paper's 4 x 2 m ground), "
           f"{int(sc['particles'])} particles, tunnel diameter {sc['diameter'] / sc['lambda']:g} m prototype "
-          f"= {sc['diameter'] / sc['d50']:.1f} d50.  Figures at advance {a.milestone:g} m unless noted.",
+          f"= {sc['diameter'] / sc['d50']:.1f} d50, cutterhead slots {slot_d50(sc)} d50 wide; ground seed "
+          f"{made['seed']}.  Figures at advance {a.milestone:g} m unless noted.",
           "", f"{held} of {measured} measured conclusions hold at this scene size "
           f"({len(rows) - measured} not measurable from the runs present).", ""]
     md += [f"Deck variables beside the defaults (every case): {variables}.", ""]
@@ -425,7 +461,7 @@ def main(argv=None):
     for i, t, q, vals, verdict, note in rows:
         if vals and i in BY_ADVANCE:
             # values by advance, in the column of the friction they belong to
-            cells = ["; ".join(f"{k:g} m: {v}" for k, v in vals.items()) if f == BY_ADVANCE[i] else ""
+            cells = ["; ".join(f"{k:g} m: {fmt(v)}" for k, v in vals.items()) if f == BY_ADVANCE[i] else ""
                      for f in FRICTIONS]
         else:
             cells = [fmt(vals.get(f)) if f in vals else "" for f in FRICTIONS]

@@ -108,6 +108,15 @@ add_test(NAME study_report_np1
 set_tests_properties(study_report_np1 PROPERTIES ENVIRONMENT "${EPB_TEST_ENV}" TIMEOUT 900
                      FIXTURES_REQUIRED tiny_ground)
 
+# Two realizations of the tiny study (the fixture's ground and one of seed
+# 2) gathered by post/resolution_report.py: means, spreads and verdict
+# classes against the two reports.
+add_test(NAME study_realizations_np1
+         COMMAND ${EPB_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_report.py realizations --np 1
+                 --ground ${EPB_TEST_GROUND})
+set_tests_properties(study_realizations_np1 PROPERTIES ENVIRONMENT "${EPB_TEST_ENV}" TIMEOUT 900
+                     FIXTURES_REQUIRED tiny_ground)
+
 # post/run_demo.py (./epb demo, ./epb study): two tiny cases side by side,
 # extended to a farther milestone (resumed), skipped when done, refused when
 # asked to resume under other deck variables.

@@ -10,6 +10,8 @@ variables (post/run_demo.py's tunnel_vars.txt) must make the report refuse
 the mix in one line.
 
   test_report.py --np N --ground DIR
+  test_report.py realizations --np N --ground DIR   (post/resolution_report.py
+      over two realizations: realizations())
 """
 import csv
 import math
@@ -24,19 +26,24 @@ GROUND = pathlib.Path(sys.argv[sys.argv.index("--ground") + 1]).resolve()
 EXPECTED_IDS = ["S1", "S2", "S3", "S4", "S5", "S6", "V1", "V2", "V3", "H1", "H2", "H3", "F1", "A1", "V4"]
 
 
-def main():
-    study = workdir("study")
+def tiny_study(study, ground):
+    """The four cases on one ground, then its report (study/report)."""
     for mu in (0.5, 0.3, 0.1, 0.0):
         out = study / f"tunnel_mu{mu:g}"
         out.mkdir()
         run(DECKS / "tunnel/in.tunnel",
-            {"scene": "tiny", "ground": GROUND, "out": out, "mu_cond": mu, "speed": 0.4, "chamber_length": 0.25,
+            {"scene": "tiny", "ground": ground, "out": out, "mu_cond": mu, "speed": 0.4, "chamber_length": 0.25,
              "milestones": [0.4, 0.5], "last_milestone": 0.5, "python": sys.executable, "progress": 100000},
             np=NP, cwd=out, timeout=900)
     p = subprocess.run([sys.executable, str(POST / "study_report.py"), str(study), "--milestone", "0.5"],
                        capture_output=True, text=True)
-    check(p.returncode == 0, "study_report.py exit status", 0, f"{p.returncode} {p.stderr[-300:]}")
-    rep = study / "report"
+    check(p.returncode == 0, f"study_report.py exit status ({study.name})", 0, f"{p.returncode} {p.stderr[-300:]}")
+    return study / "report"
+
+
+def main():
+    study = workdir("study")
+    rep = tiny_study(study, GROUND)
     with open(rep / "conclusions.csv") as f:
         rows = list(csv.DictReader(f))
     ids = [r["id"] for r in rows]
@@ -77,6 +84,64 @@ def main():
           f"exit {p.returncode}, stderr {p.stderr.strip()[-200:]!r}")
 
 
+def realizations():
+    """Two realizations of the tiny study (the fixture's ground, seed 1, and a
+    ground of seed 2 made here as ./epb study lays it out: STUDY/ground), then
+    post/resolution_report.py over both: each mean and spread must be those
+    of the two reports' values, each verdict class must follow from the two
+    verdicts, the two grounds must give different values (else the seed did
+    not reach the ground), and one ground counted twice is refused."""
+    one, two = workdir("study_seed1"), workdir("study_seed2")
+    (one / "ground").symlink_to(GROUND)
+    info = epb_csv(GROUND / "ground_info.csv")[0]
+    run(DECKS / "ground/in.ground", {"scene": "tiny", "out": two / "ground", "layers": info["layers"], "seed": 2,
+                                     "python": sys.executable}, np=NP, cwd=two, timeout=900)
+    reps = [tiny_study(one, one / "ground"), tiny_study(two, two / "ground")]
+    seeds = [epb_csv(r / "study.csv")[0]["seed"] for r in reps]
+    check(seeds == ["1", "2"], "ground seeds the two reports name", "1, 2", ", ".join(seeds))
+    out = workdir("resolution")
+    p = subprocess.run([sys.executable, str(POST / "resolution_report.py"), *map(str, reps), "--out", str(out)],
+                       capture_output=True, text=True)
+    check(p.returncode == 0, "resolution_report.py exit status", 0, f"{p.returncode} {p.stderr[-300:]}")
+    values = [{(v["id"], v["key"]): float(v["value"]) for v in epb_csv(r / "conclusion_values.csv")} for r in reps]
+    worst, differ = 0.0, 0
+    for row in epb_csv(out / "resolution.csv"):
+        pair = [v.get((row["id"], row["key"]), math.nan) for v in values]
+        finite = [x for x in pair if math.isfinite(x)]
+        if len(finite) == 2:
+            differ += finite[0] != finite[1]
+            want_mean, want_sd = sum(finite) / 2, abs(finite[0] - finite[1]) / math.sqrt(2)
+            scale = max(abs(want_mean), abs(want_sd), 1e-12)
+            worst = max(worst, abs(float(row["mean"]) - want_mean) / scale,
+                        abs(float(row["spread"]) - want_sd) / scale)
+    check(worst < 1e-9, "mean and spread over the two realizations against the reports' values",
+          "relative error < 1e-9", f"{worst:.2e}")
+    check(differ >= 5, "values that differ between the two grounds", ">= 5", differ)
+    verdicts = [{c["id"]: c["verdict"] for c in epb_csv(r / "conclusions.csv")} for r in reps]
+    wrong = []
+    for row in epb_csv(out / "verdicts.csv"):
+        judged = [v[row["id"]] for v in verdicts if v[row["id"]] != "not measured"]
+        held = sum(j == "holds" for j in judged)
+        want = ("not measured" if not judged else
+                f"{'every' if held == len(judged) else 'none' if held == 0 else 'some'} ({held}/{len(judged)})")
+        if row["tiny"] != want:
+            wrong.append(f"{row['id']}: {row['tiny']} (want {want})")
+    check(not wrong, "verdict classes from the two reports' verdicts", "all consistent", "; ".join(wrong) or "all")
+    figures = [f for f in ("surface.png", "vertical.png", "horizontal.png", "forces.png") if not (out / f).exists()]
+    check(not figures, "group figures written", "surface, vertical, horizontal, forces",
+          f"missing {figures}" if figures else "all")
+    p = subprocess.run([sys.executable, str(POST / "resolution_report.py"), str(reps[0]), str(reps[0]),
+                        "--out", str(out / "twice")], capture_output=True, text=True)
+    lines = p.stderr.strip().splitlines()
+    check(p.returncode != 0 and len(lines) == 1 and "twice" in p.stderr, "one ground counted twice",
+          "refused in one line", f"exit {p.returncode}, stderr {p.stderr.strip()[-200:]!r}")
+
+
+def epb_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
 def _finite(text):
     try:
         return math.isfinite(float(text))
@@ -85,4 +150,4 @@ def _finite(text):
 
 
 if __name__ == "__main__":
-    main()
+    realizations() if "realizations" in sys.argv else main()
