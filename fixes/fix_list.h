@@ -10,3 +10,4 @@
 #include "fix_local_damping.h"
 #include "fix_nve_disc2d.h"
 #include "fix_far_field_sleep.h"
+#include "fix_rank_split.h"

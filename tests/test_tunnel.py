@@ -9,6 +9,8 @@
               .pvd collections list every milestone's files
   ranks       1 and 2 ranks: particle counts within 3 at every row, exact
               bookkeeping on both, displacement histories within 0.1 d50
+  split       the same for 2 and 4 ranks split by fix rank_split (-var split
+              balanced), and their particle shares near equal
   restart     stopping at 0.45 m with a restart file and resuming to 0.6 m
               gives the run that went straight through (chamber pressure
               included)
@@ -23,7 +25,7 @@
   lining      with machine friction, a moving lining drags the soil over it
               forward; a still one (lining still) leaves that soil behind
 
-  test_tunnel.py {invariants|ranks|restart|restart_pressure|pressure|extend|lining|refusals} --np N --ground DIR
+  test_tunnel.py {invariants|ranks|split|restart|restart_pressure|pressure|extend|lining|refusals} --np N --ground DIR
 """
 import math
 import pathlib
@@ -173,6 +175,27 @@ def ranks():
     compare_statistics(one, two, "1 against 2 ranks", epb_post.read_scene(one)["d50"])
 
 
+def split():
+    """fix rank_split (-var split balanced): on 2 ranks the tiny ground is cut
+    along x (its shorter cell perimeter) into halves of equal counts, on 4
+    into a 2 x 2 grid of near-equal counts (a product of x and z quantiles,
+    not exact per cell); each run matches the 1-rank run in statistics, with
+    exact bookkeeping, as the z split does (ranks)."""
+    one, _ = drive(np=1)
+    d50 = epb_post.read_scene(one)["d50"]
+    for n, grid, spread in ((2, (2, 1, 1), 0.02), (4, (2, 1, 2), 0.10)):
+        out, text = drive(np=n, split="balanced")
+        lines = [l for l in text.splitlines() if l.startswith("fix rank_split:")]
+        check(len(lines) == 1, f"rank_split report lines on {n} ranks", 1, len(lines))
+        words = lines[0].split()
+        got = tuple(int(words[i]) for i in (2, 4, 6))
+        lo, hi, mean = float(words[-5]), float(words[-3]), float(words[-1])
+        check(got == grid, f"grid on {n} ranks", " x ".join(map(str, grid)), " x ".join(map(str, got)))
+        check((hi - lo) <= spread * mean, f"particles per rank after the split on {n} ranks, max - min",
+              f"<= {spread:g} x mean {mean:.1f}", f"{hi - lo:.0f} (min {lo:.0f}, max {hi:.0f})")
+        compare_statistics(one, out, f"1 rank against {n} ranks split balanced", d50)
+
+
 def restart(**servo):
     straight, _ = drive(**servo)
     # same machine (same target, so the same meshes), stopped at 0.45 m
@@ -319,7 +342,7 @@ def old_restart_refused():
 
 
 if __name__ == "__main__":
-    {"invariants": invariants, "ranks": ranks, "restart": restart, "pressure": pressure, "extend": extend,
+    {"invariants": invariants, "ranks": ranks, "split": split, "restart": restart, "pressure": pressure, "extend": extend,
      "lining": lining, "refusals": refusals,
      # the chamber pressure servo resumed 216 steps into a 500-step removal
      # interval (its running mean is in the restart file); a target and gain
