@@ -82,6 +82,7 @@ epb_ground_tests(contact_path test_contact_path.py tunnel:1 tunnel:2 walls:1)
 epb_test(ground_legs_np1 test_ground.py 1 600 legs)
 epb_test(ground_legs_np2 test_ground.py 2 600 legs)
 epb_test(ground_plate_stress_np1 test_ground.py 1 300 plate_stress)
+epb_test(ground_scenes_np1 test_ground.py 1 600 scenes)
 epb_ground_tests(sleep test_sleep.py tunnel:1 tunnel:2 restart:1)
 add_test(NAME stability_stiff_np1
          COMMAND ${EPB_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_stability.py stiff --np 1

@@ -7,6 +7,7 @@ and the planar void ratio is the paper's 0.196 within what 2 300 discs allow.
   test_ground.py --np 2 --out DIR [--var NAME=VALUE ...] [--e-tol T]
   test_ground.py legs --np N
   test_ground.py plate_stress --np 1
+  test_ground.py scenes --np 1
 
 --var passes deck variables (local_damping=0.7: generation with local
 damping, doc/ground.md); --e-tol is the accepted distance of the mean planar
@@ -21,6 +22,7 @@ void ratio within 0.005.
 plate_stress: a plate that needs more than plate_stress_max x the base's
 stress stops the deck with one line naming the plate stress and the remedy,
 before the plate lifts and before any ground is written.
+scenes: every named scene reads its first layer.
 """
 import filecmp
 import pathlib
@@ -33,7 +35,7 @@ sys.path.insert(0, str(POST))
 import epb_post  # noqa: E402
 
 NP = main_np()
-MODE = next((a for a in sys.argv[1:] if a in ("legs", "plate_stress")), "ground")
+MODE = next((a for a in sys.argv[1:] if a in ("legs", "plate_stress", "scenes")), "ground")
 OUT = pathlib.Path(sys.argv[sys.argv.index("--out") + 1]).resolve() if "--out" in sys.argv else None
 LAYERS = 2
 DECK_VARS = dict(a.split("=", 1) for i, a in enumerate(sys.argv) if i > 0 and sys.argv[i - 1] == "--var")
@@ -116,5 +118,20 @@ def plate_stress():
           "ground.restart written" if (out / "ground.restart").exists() else "none")
 
 
+def scenes():
+    """Every named scene (decks/common/scene_*.in) reads its first layer: the
+    deck makes the box, make_packing.py fills the layer and read_data takes
+    it.  The medium scene's box (1.31666... m) once came back from the
+    packing rounded up past the deck's own box, and read_data refused it."""
+    for scene in sorted(f.stem.removeprefix("scene_") for f in (DECKS / "common").glob("scene_*.in")):
+        out = workdir(f"scene_{scene}")
+        _, text = run(DECKS / "ground/in.ground", {"scene": scene, "out": out, "compact": 0, "settle_max": 1,
+                                                   "stop_layer": 1, "python": sys.executable}, np=NP, cwd=out)
+        made = re.search(r"^(\d+) particles, ids", text, re.M)
+        read = re.search(r"^ground: layer 1/\d+: (\d+) particles", text, re.M)
+        check(made and read and made.group(1) == read.group(1), f"scene {scene}: first layer read",
+              f"the {made.group(1) if made else '?'} discs the packing made", read.group(1) if read else "none")
+
+
 if __name__ == "__main__":
-    {"ground": main, "legs": legs, "plate_stress": plate_stress}[MODE]()
+    {"ground": main, "legs": legs, "plate_stress": plate_stress, "scenes": scenes}[MODE]()

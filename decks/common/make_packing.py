@@ -103,7 +103,9 @@ def main(argv=None):
         sys.exit(f"make_packing.py: {n} particles do not fit: the region holds 1..{capacity} at pitch {pitch:g} m")
     xlo, xhi, ylo, yhi, zlo, zhi = a.box or (a.x0, a.x1, -pitch, pitch, a.z0, a.z1)
     lines = ["epb-dem packing (make_packing.py)", "", f"{n} atoms", "4 atom types", "",
-             f"{xlo:.9g} {xhi:.9g} xlo xhi", f"{ylo:.9g} {yhi:.9g} ylo yhi", f"{zlo:.9g} {zhi:.9g} zlo zhi",
+             # the box exactly as given (repr): rounded to fewer digits, a bound
+             # could round past the deck's own box, and read_data refuses that
+             f"{xlo!r} {xhi!r} xlo xhi", f"{ylo!r} {yhi!r} ylo yhi", f"{zlo!r} {zhi!r} zlo zhi",
              "", "Atoms", ""]
     for k in range(n):
         ix, iz = k % nx, k // nx
