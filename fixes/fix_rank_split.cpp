@@ -54,17 +54,17 @@ FixRankSplit::FixRankSplit(LAMMPS *lmp, int narg, char **arg)
   if (igroup != 0)
     fail(error, this, std::string("group must be all (the cuts count every particle), got '") + arg[1] + "'");
   if (domain->triclinic) fail(error, this, "needs an orthogonal box");
+  if (requested_[0] && requested_[0] * requested_[2] != comm->nprocs)
+    fail(error, this,
+         "'grid' " + std::to_string(requested_[0]) + " " + std::to_string(requested_[2]) +
+             " must multiply to the " + std::to_string(comm->nprocs) + " ranks of this run");
+  if (atom->natoms == 0) fail(error, this, "no particles to split the ranks by");
   for (int i = 0; i < modify->nfix; i++)
     if (std::strncmp(modify->fix[i]->style, "mesh/surface", 12) == 0)
       fail(error, this,
            std::string("fix ") + modify->fix[i]->id + " (" + modify->fix[i]->style +
                ") is defined before it: define rank_split before the meshes, which hand their elements to "
                "the ranks at their first set-up");
-  if (requested_[0] && requested_[0] * requested_[2] != comm->nprocs)
-    fail(error, this,
-         "'grid' " + std::to_string(requested_[0]) + " " + std::to_string(requested_[2]) +
-             " must multiply to the " + std::to_string(comm->nprocs) + " ranks of this run");
-  if (atom->natoms == 0) fail(error, this, "no particles to split the ranks by");
 
   vector_flag = 1;
   size_vector = 3;
@@ -101,6 +101,7 @@ void FixRankSplit::setup_pre_exchange() {
   std::copy(zs.begin(), zs.end(), comm->zsplit);
   comm->uniform = 0;
   domain->set_local_box();
+  atom->setup();  // the sort bins of the new sub-box
 
   const bigint before = atom->natoms;
   Irregular irregular(lmp);
@@ -116,7 +117,10 @@ void FixRankSplit::setup_pre_exchange() {
 }
 
 // The px x 1 x pz grid of the shortest cell perimeter (the ghost layers a rank
-// exchanges) over the particles' extent; ties go to fewer x cuts.
+// exchanges) over the particles' extent.  Grids within 5 % of the shortest go
+// to the fewest x cuts: on the decks' 2:1 grounds 4x4 and 8x2 tie exactly at
+// 16 ranks, and an x cut puts the machine's mesh work on fewer ranks
+// (bench/README.md), so the choice must not hang on the top disc's height.
 void FixRankSplit::choose_grid(int nprocs, const double extent[3], int grid[3]) const {
   grid[1] = 1;
   if (requested_[0]) {
@@ -124,17 +128,16 @@ void FixRankSplit::choose_grid(int nprocs, const double extent[3], int grid[3]) 
     grid[2] = requested_[2];
     return;
   }
+  auto perimeter = [&](int px) { return extent[0] / px + extent[2] / (nprocs / px); };
   double best = 1e300;
-  for (int px = 1; px <= nprocs; px++) {
-    if (nprocs % px) continue;
-    const int pz = nprocs / px;
-    const double perimeter = extent[0] / px + extent[2] / pz;
-    if (perimeter < best * (1.0 - 1e-9)) {
-      best = perimeter;
+  for (int px = 1; px <= nprocs; px++)
+    if (nprocs % px == 0) best = std::min(best, perimeter(px));
+  for (int px = 1; px <= nprocs; px++)
+    if (nprocs % px == 0 && perimeter(px) <= 1.05 * best) {
       grid[0] = px;
-      grid[2] = pz;
+      grid[2] = nprocs / px;
+      return;
     }
-  }
 }
 
 // Fractions of the box (0 ... 1) at which `parts` ranks along dimension dim

@@ -51,18 +51,24 @@ def load(path):
     scene = study["scene"] if study["scene"] != "not recorded" else f"D {study['D_over_d50']} d50"
     return {"dir": d, "scene": scene, "seed": study["seed"], "D_over_d50": float(study["D_over_d50"]),
             "particles": int(study["particles"]), "slot_d50": study["slot_d50"], "milestone": study["milestone"],
-            "variables": study["variables"], "conclusions": rows_of(d / "conclusions.csv"),
+            "variables": study["variables"], "cases": study["cases"], "conclusions": rows_of(d / "conclusions.csv"),
             "values": rows_of(d / "conclusion_values.csv")}
 
 
 def check_one_study(reports):
     """Refuse a mix that is not one study: other milestones or deck variables,
     or one ground counted twice in a scene."""
-    for key in ("milestone", "variables"):
+    for key in ("milestone", "variables", "cases"):
         seen = {r[key] for r in reports}
         if len(seen) > 1:
             sys.exit(f"resolution_report.py: the reports differ in {key} ("
                      + "; ".join(f"{r['dir']}: '{r[key]}'" for r in reports) + "): report them apart")
+    resolution = {}
+    for r in reports:
+        first = resolution.setdefault(r["scene"], r)
+        if first["D_over_d50"] != r["D_over_d50"]:
+            sys.exit(f"resolution_report.py: scene {r['scene']} at D / d50 {first['D_over_d50']:g} ({first['dir']}) "
+                     f"and {r['D_over_d50']:g} ({r['dir']}): one name, two resolutions")
     seen = {}
     for r in reports:
         k = (r["scene"], r["seed"])
@@ -169,7 +175,12 @@ def main(argv=None):
     reports = [load(p) for p in a.reports]
     check_one_study(reports)
     scenes = gather(reports)
-    texts = {c["id"]: c for c in reports[0]["conclusions"]}
+    # every conclusion any report has, in report order (a report leaves out a
+    # row it had too few cases for)
+    texts = {}
+    for r in reports:
+        for c in r["conclusions"]:
+            texts.setdefault(c["id"], c)
     a.out.mkdir(parents=True, exist_ok=True)
     rows = []
     for name, s in scenes.items():

@@ -70,7 +70,7 @@ def ground_made(study):
     if not info.exists():
         return {"scene": "not recorded", "seed": "not recorded"}
     made = epb_post.read_csv(info)
-    return {"scene": str(made["scene"][0]), "seed": f"{made['seed'][0]:g}"}
+    return {"scene": str(made["scene"][0]), "seed": str(int(made["seed"][0]))}
 
 
 def slot_d50(sc):

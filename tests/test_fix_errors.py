@@ -19,7 +19,9 @@ FIXES = {
     "slab2d": ("", {"density": ("pos", "2600"), "thickness": ("pos", "1"),
                     "ytol": ("nonneg", "0"), "inertia": ("word:disc|sphere", "disc")}, ""),
     "local_damping": ("0.3", {}, ""),
-    "rank_split": ("", {}, ""),
+    # after the machine's meshes: every fault below is named before the
+    # meshes are (the last check), and the plain line meets that one
+    "rank_split": ("", {}, "MACHINE"),
     "timestep_guard": ("", {"kmax": ("pos", "1.5e8"), "fmax": ("pos", "0.2")}, ""),
     "shear_platen": ("", {"stress": ("pos", "1e5"), "area": ("pos", "0.2"), "vx": ("num", "0.05"),
                           "gain": ("pos", "0.2"), "vmax": ("pos", "1"), "approach": ("pos", "0.2")}, ""),
@@ -87,6 +89,7 @@ LINE_FAULTS = [
     ("rank_split", "fix bad all rank_split grid 2", "missing value for 'grid'"),
     ("rank_split", "fix bad all rank_split grid 0 1", "'grid' must be an integer >= 1, got '0'"),
     ("rank_split", "fix bad all rank_split bins 8", "'bins' must be an integer >= 16, got '8'"),
+    ("rank_split", "fix bad all rank_split", "fix shield (mesh/surface) is defined before it: define rank_split before the meshes"),
     ("timestep_guard", "fix bad all timestep_guard fmax 0.1", "missing required keyword 'kmax'"),
     ("timestep_guard", "fix bad all timestep_guard kmax 1e8 fmax 2.5", "'fmax' must be < 2 (velocity Verlet's stability limit), got 2.5"),
     ("timestep_guard", "fix bad all timestep_guard kmax 1e30 fmax 0.2", "timestep"),

@@ -15,7 +15,8 @@ void ratio from 0.196 (default 0.012).  The deck must report that the final
 settle ran without local damping.
 
 legs: the same tiny ground made straight and in two legs (stop after layer
-1, resume from its restart): on 1 rank ground.dump and ground.data are
+1, resume from its restart; then resumed after the last layer, which runs
+the final settle alone): on 1 rank ground.dump and ground.data are
 identical byte for byte; on several ranks (the restart deals particles out
 in another order, and round-off grows) the same disc count and mean planar
 void ratio within 0.005.
@@ -25,6 +26,7 @@ before the plate lifts and before any ground is written.
 scenes: every named scene reads its first layer.
 """
 import filecmp
+import shutil
 import pathlib
 import re
 import sys
@@ -87,6 +89,19 @@ def legs():
     check((out / "layer_1.restart").is_file(), "the first leg's restart", "layer_1.restart", sorted(
         p.name for p in out.iterdir()))
     run(DECKS / "ground/in.ground", dict(base, out=out, resume_layer=1), np=NP, cwd=out, timeout=1200)
+    left = sorted(p.name for p in out.iterdir() if "restart" in p.name and p.name != "ground.restart")
+    check(left == [f"layer_{LAYERS}.restart"], "layer restarts left (each written whole, then renamed)",
+          f"layer_{LAYERS}.restart", left)
+    # a job cut short during the final settle resumes after the last layer:
+    # only that settle runs, to the same particles
+    last = workdir("ground_last")
+    shutil.copy(out / f"layer_{LAYERS}.restart", last / f"layer_{LAYERS}.restart")
+    _, text = run(DECKS / "ground/in.ground", dict(base, out=last, resume_layer=LAYERS), np=NP, cwd=last,
+                  timeout=1200)
+    made = [l for l in text.splitlines() if l.startswith("ground: layer ")]
+    n_last, n_legs = (len(epb_post.read_dump(d / "ground.dump")["x"]) for d in (last, out))
+    check(not made and n_last == n_legs, "resumed after the last layer: no layer made, the same discs",
+          f"no 'ground: layer' line, {n_legs} discs", f"{len(made)} line(s), {n_last} discs")
     if NP == 1:
         for name in ("ground.dump", "ground.data"):
             same = filecmp.cmp(out / name, straight / name, shallow=False)

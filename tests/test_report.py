@@ -104,8 +104,13 @@ def realizations():
                        capture_output=True, text=True)
     check(p.returncode == 0, "resolution_report.py exit status", 0, f"{p.returncode} {p.stderr[-300:]}")
     values = [{(v["id"], v["key"]): float(v["value"]) for v in epb_csv(r / "conclusion_values.csv")} for r in reps]
+    rows = epb_csv(out / "resolution.csv")
+    union = set(values[0]) | set(values[1])
+    got = {(row["id"], row["key"]) for row in rows}
+    check(got == union, "(conclusion, key) rows of resolution.csv", f"the {len(union)} of the two reports",
+          f"{len(got)}, missing {sorted(union - got)[:3]}, extra {sorted(got - union)[:3]}")
     worst, differ = 0.0, 0
-    for row in epb_csv(out / "resolution.csv"):
+    for row in rows:
         pair = [v.get((row["id"], row["key"]), math.nan) for v in values]
         finite = [x for x in pair if math.isfinite(x)]
         if len(finite) == 2:

@@ -13,4 +13,4 @@ if [ -n "${SLURM_ARRAY_TASK_ID:-}" ]; then cases="${frictions[$SLURM_ARRAY_TASK_
 test -f "$(study_dir "$scene" "$seed")/ground/ground.restart" \
   || { echo "epb cluster: no ground for scene $scene seed $seed (decks/cluster/ground.sbatch first)" >&2; exit 2; }
 run_chained "$PY" "$EPB_ROOT/post/run_demo.py" --exe "$EPB_EXE" --runs "$EPB_RUNS" --scene "$scene" --seed "$seed" \
-  --cases "$cases" --milestones "$milestones" "${tunnel_vars[@]}" --np "$EPB_NP" --restart-every "${EPB_RESTART_EVERY:-20000}"
+  --cases "$cases" --milestones "$milestones" ${tunnel_vars[@]+"${tunnel_vars[@]}"} --np "$EPB_NP" --restart-every "${EPB_RESTART_EVERY:-20000}"

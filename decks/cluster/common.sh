@@ -16,6 +16,7 @@ PY="${PY:-/usr/bin/python3}"
 # the report alike (a study is one set of variables)
 tunnel_vars=()
 for nv in ${EPB_TUNNEL_VARS:-}; do tunnel_vars+=(--tunnel-var "$nv"); done
+# (arrays expand as ${a[@]+"${a[@]}"}: empty under set -u before bash 4.4 too)
 test -x "$EPB_EXE" || { echo "epb cluster: no engine at $EPB_EXE (./epb build first)" >&2; exit 2; }
 
 # the study folder of one realization, as post/run_demo.py names it
@@ -28,11 +29,13 @@ study_dir() {  # scene seed
 # the job back in the queue: the next start resumes from the restart files
 # the runs write (ground: one per layer; cases: every --restart-every steps).
 # A requeued job keeps its id, so the jobs that depend on it still wait.
+# The command runs in its own process group (setsid), so that the stop
+# reaches every process under it (run_demo.py, its mpirun, the engines).
 run_chained() {
-  "$@" &
+  setsid "$@" &
   child=$!
   trap 'echo "epb cluster: wall time nearly over: stopping, requeue job ${SLURM_JOB_ID:-?}"
-        kill -TERM "$child" 2>/dev/null || true; wait "$child" || true
+        kill -TERM -- "-$child" 2>/dev/null || true; wait "$child" || true
         if [ -n "${SLURM_JOB_ID:-}" ]; then scontrol requeue "$SLURM_JOB_ID"; fi
         exit 0' USR1
   wait "$child"

@@ -18,8 +18,11 @@ test -f "$here/../common/scene_$scene.in" || { echo "submit_study.sh: no scene '
 ms="${EPB_MILESTONES:-0.9,1.4,1.9,3.4}"
 common=(--parsable -n "$ranks" --signal=B:USR1@600 --export=ALL,EPB_ROOT="$(cd "$here/../.." && pwd)" "$@")
 g=$(sbatch "${common[@]}" --job-name="epb-ground-$scene-$seed" "$here/ground.sbatch" "$scene" "$seed")
+g="${g%%;*}"  # --parsable prints "id" or "id;cluster"
 c=$(sbatch "${common[@]}" --job-name="epb-case-$scene-$seed" --dependency=afterok:"$g" --array=0-3 \
       "$here/case.sbatch" "$scene" "$seed" "$ms")
+c="${c%%;*}"
 r=$(sbatch "${common[@]}" --job-name="epb-report-$scene-$seed" --dependency=afterok:"$c" \
       "$here/report.sbatch" "$scene" "$seed" "$ms")
+r="${r%%;*}"
 echo "submitted scene $scene seed $seed on $ranks ranks: ground $g, cases $c (array 0-3), report $r"
