@@ -208,6 +208,13 @@ def write_csv(path, header, rows):
         w.writerows(rows)
 
 
+def read_rows(path):
+    """A CSV with a header as a list of {column: text} rows (the reports'
+    tables, read as written)."""
+    with pathlib.Path(path).open(newline="") as f:
+        return list(csv.DictReader(f))
+
+
 def read_csv(path):
     """A CSV written by a deck or a post tool, as {column: numpy array}: a
     column of numbers as floats, any other (a case label) as strings."""

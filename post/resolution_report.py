@@ -18,7 +18,6 @@ conclusion and key), verdicts.csv and one figure per group of conclusions
 (surface, vertical, horizontal, forces).
 """
 import argparse
-import csv
 import pathlib
 import sys
 
@@ -40,19 +39,14 @@ def report_dir(path):
              "study.csv of post/study_report.py)")
 
 
-def rows_of(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
-
-
 def load(path):
     d = report_dir(path)
-    study = rows_of(d / "study.csv")[0]
+    study = epb_post.read_rows(d / "study.csv")[0]
     scene = study["scene"] if study["scene"] != "not recorded" else f"D {study['D_over_d50']} d50"
     return {"dir": d, "scene": scene, "seed": study["seed"], "D_over_d50": float(study["D_over_d50"]),
             "particles": int(study["particles"]), "slot_d50": study["slot_d50"], "milestone": study["milestone"],
-            "variables": study["variables"], "cases": study["cases"], "conclusions": rows_of(d / "conclusions.csv"),
-            "values": rows_of(d / "conclusion_values.csv")}
+            "variables": study["variables"], "cases": study["cases"], "conclusions": epb_post.read_rows(d / "conclusions.csv"),
+            "values": epb_post.read_rows(d / "conclusion_values.csv")}
 
 
 def check_one_study(reports):

@@ -13,13 +13,15 @@ the mix in one line.
   test_report.py realizations --np N --ground DIR   (post/resolution_report.py
       over two realizations: realizations())
 """
-import csv
 import math
 import pathlib
 import subprocess
 import sys
 
 from epb_testlib import DECKS, POST, check, main_np, run, workdir
+
+sys.path.insert(0, str(POST))
+import epb_post  # noqa: E402
 
 NP = main_np()
 GROUND = pathlib.Path(sys.argv[sys.argv.index("--ground") + 1]).resolve()
@@ -44,8 +46,7 @@ def tiny_study(study, ground):
 def main():
     study = workdir("study")
     rep = tiny_study(study, GROUND)
-    with open(rep / "conclusions.csv") as f:
-        rows = list(csv.DictReader(f))
+    rows = epb_post.read_rows(rep / "conclusions.csv")
     ids = [r["id"] for r in rows]
     check(ids == EXPECTED_IDS, "conclusion rows in the report", " ".join(EXPECTED_IDS), " ".join(ids))
     bad = []
@@ -93,18 +94,19 @@ def realizations():
     not reach the ground), and one ground counted twice is refused."""
     one, two = workdir("study_seed1"), workdir("study_seed2")
     (one / "ground").symlink_to(GROUND)
-    info = epb_csv(GROUND / "ground_info.csv")[0]
+    info = epb_post.read_rows(GROUND / "ground_info.csv")[0]
     run(DECKS / "ground/in.ground", {"scene": "tiny", "out": two / "ground", "layers": info["layers"], "seed": 2,
                                      "python": sys.executable}, np=NP, cwd=two, timeout=900)
     reps = [tiny_study(one, one / "ground"), tiny_study(two, two / "ground")]
-    seeds = [epb_csv(r / "study.csv")[0]["seed"] for r in reps]
+    seeds = [epb_post.read_rows(r / "study.csv")[0]["seed"] for r in reps]
     check(seeds == ["1", "2"], "ground seeds the two reports name", "1, 2", ", ".join(seeds))
     out = workdir("resolution")
     p = subprocess.run([sys.executable, str(POST / "resolution_report.py"), *map(str, reps), "--out", str(out)],
                        capture_output=True, text=True)
     check(p.returncode == 0, "resolution_report.py exit status", 0, f"{p.returncode} {p.stderr[-300:]}")
-    values = [{(v["id"], v["key"]): float(v["value"]) for v in epb_csv(r / "conclusion_values.csv")} for r in reps]
-    rows = epb_csv(out / "resolution.csv")
+    values = [{(v["id"], v["key"]): float(v["value"]) for v in epb_post.read_rows(r / "conclusion_values.csv")}
+              for r in reps]
+    rows = epb_post.read_rows(out / "resolution.csv")
     union = set(values[0]) | set(values[1])
     got = {(row["id"], row["key"]) for row in rows}
     check(got == union, "(conclusion, key) rows of resolution.csv", f"the {len(union)} of the two reports",
@@ -122,9 +124,9 @@ def realizations():
     check(worst < 1e-9, "mean and spread over the two realizations against the reports' values",
           "relative error < 1e-9", f"{worst:.2e}")
     check(differ >= 5, "values that differ between the two grounds", ">= 5", differ)
-    verdicts = [{c["id"]: c["verdict"] for c in epb_csv(r / "conclusions.csv")} for r in reps]
+    verdicts = [{c["id"]: c["verdict"] for c in epb_post.read_rows(r / "conclusions.csv")} for r in reps]
     wrong = []
-    for row in epb_csv(out / "verdicts.csv"):
+    for row in epb_post.read_rows(out / "verdicts.csv"):
         judged = [v[row["id"]] for v in verdicts if v[row["id"]] != "not measured"]
         held = sum(j == "holds" for j in judged)
         want = ("not measured" if not judged else
@@ -140,11 +142,6 @@ def realizations():
     lines = p.stderr.strip().splitlines()
     check(p.returncode != 0 and len(lines) == 1 and "twice" in p.stderr, "one ground counted twice",
           "refused in one line", f"exit {p.returncode}, stderr {p.stderr.strip()[-200:]!r}")
-
-
-def epb_csv(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
 
 
 def _finite(text):
