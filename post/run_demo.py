@@ -76,6 +76,28 @@ def ground(a, run_dir):
     return out
 
 
+def reads_whole(exe, restart):
+    """Whether the engine reads every atom of a restart file back.  A stop
+    while the deck wrote a periodic restart leaves it truncated, and the
+    engine then refuses it ('Did not assign all atoms correctly')."""
+    p = subprocess.run([exe, "-log", "none", "-screen", "none"], input=f"atom_style sphere\nread_restart {restart}\n",
+                       text=True, capture_output=True)
+    return p.returncode == 0
+
+
+def newest_whole_restart(exe, out, mu):
+    """The newest of a case's restart files that reads back whole (None if
+    there is none): the periodic pair tunnel_[ab] and the end state."""
+    restarts = sorted([*out.glob("tunnel_[ab].restart"), *out.glob("tunnel_end.restart")],
+                      key=lambda f: f.stat().st_mtime, reverse=True)
+    for restart in restarts:
+        if reads_whole(exe, restart):
+            return restart
+        print(f"epb demo: case mu_cond {mu:g}: {restart} does not read back whole (a stop while it was written); "
+              "passed over")
+    return None
+
+
 def tunnel(a, run_dir, ground_dir, mu):
     out = run_dir / f"tunnel_mu{mu:g}"
     last = a.milestones[-1]
@@ -95,14 +117,13 @@ def tunnel(a, run_dir, ground_dir, mu):
                  "progress": a.progress, "restart_every": a.restart_every, **a.tunnel_var}
     # an interrupted case resumes from its newest periodic restart; a case that
     # finished at an earlier last milestone goes on from its end state
-    restarts = sorted([*out.glob("tunnel_[ab].restart"), *out.glob("tunnel_end.restart")],
-                      key=lambda f: f.stat().st_mtime)
+    restart = newest_whole_restart(a.exe, out, mu)
     remaining = [m for m in a.milestones if not (out / f"field_{m:g}.dump").exists()]
     earlier = 0
-    if restarts and (out / "resume.in").exists():
+    if restart and (out / "resume.in").exists():
         # the deck continues the advance from the restart's face position
-        print(f"epb demo: case mu_cond {mu:g} resumes from {restarts[-1]}")
-        variables.update(resume=1, restart_file=restarts[-1], milestones=[f"{m:g}" for m in remaining])
+        print(f"epb demo: case mu_cond {mu:g} resumes from {restart}")
+        variables.update(resume=1, restart_file=restart, milestones=[f"{m:g}" for m in remaining])
         if (out / "wall_time.txt").exists():
             earlier = float((out / "wall_time.txt").read_text().split()[0])
     console = out / "console.txt" if a.side_by_side > 1 else None

@@ -5,10 +5,12 @@ tiny ground (fixture of test_ground.py), two cases side by side:
   1. a study to a face of 0.4 m: each case writes its progress (face,
      percent, ETA) to its console.txt, its wall time, and the plots exist;
      the force chains' VTK file (read by VTK) holds every contact;
-  2. run again with a farther milestone (0.5 m): each finished case resumes
-     from its end restart, reaches 0.5 m exactly, its history goes on without
-     a gap or a step back, present + removed = initial at every row, and its
-     wall time adds to the first run's;
+  2. run again with a farther milestone (0.5 m), a truncated newer restart
+     beside one case's (a stop while it was written): each finished case
+     resumes from its end restart, the truncated file passed over, reaches
+     0.5 m exactly, its history goes on without a gap or a step back,
+     present + removed = initial at every row, and its wall time adds to
+     the first run's;
   3. run again unchanged: nothing is rerun (every case reported done);
   4. run with another --tunnel-var: refused in one line, the case untouched.
 
@@ -78,7 +80,14 @@ def main():
     err = float(np.max(np.abs(np.sort(chains["cell_data"]["force"]) - np.sort(f)))) / float(f.max())
     check(err <= 1e-12, "largest force difference, VTK against the dump / largest force", "<= 1e-12", f"{err:.2g}")
 
+    # a stop while a periodic restart was written leaves the newest file
+    # truncated: the resume passes over it to the newest that reads whole
+    end = case_dir(runs, "0") / "tunnel_end.restart"
+    partial = case_dir(runs, "0") / "tunnel_a.restart"
+    partial.write_bytes(end.read_bytes()[: end.stat().st_size * 6 // 10])
     _, text = demo(runs, "0.4,0.5")
+    check(f"{partial} does not read back whole" in text, "a truncated newest restart", "passed over, one line",
+          "passed over" if f"{partial} does not read back whole" in text else text[-300:])
     for mu in CASES:
         out = case_dir(runs, mu)
         check(f"case mu_cond {mu} resumes from {out}/tunnel_end.restart" in text,
