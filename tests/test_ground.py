@@ -17,7 +17,9 @@ settle ran without local damping.
 legs: the same tiny ground made straight and in two legs (stop after layer
 1, resume from its restart; then resumed after the last layer, which runs
 the final settle alone): on 1 rank ground.dump and ground.data are
-identical byte for byte; on several ranks (the restart deals particles out
+identical byte for byte, and post/ground_log.py reads the same layer table
+(discs, steps, plate stress, void ratio) from the legs' logs as from the
+straight run's, also when a leg stopped inside a layer; on several ranks (the restart deals particles out
 in another order, and round-off grows) the same disc count and mean planar
 void ratio within 0.005.
 plate_stress: a plate that needs more than plate_stress_max x the base's
@@ -29,6 +31,7 @@ import filecmp
 import shutil
 import pathlib
 import re
+import subprocess
 import sys
 
 from epb_testlib import DECKS, POST, check, main_np, run, thermo_blocks, workdir
@@ -79,16 +82,19 @@ def main():
 def legs():
     base = {"scene": "tiny", "layers": LAYERS, "python": sys.executable}
     straight = workdir("ground_straight")
-    run(DECKS / "ground/in.ground", dict(base, out=straight), np=NP, cwd=straight, timeout=1200)
+    _, straight_text = run(DECKS / "ground/in.ground", dict(base, out=straight), np=NP, cwd=straight, timeout=1200)
     out = workdir("ground_legs")
     _, text = run(DECKS / "ground/in.ground", dict(base, out=out, stop_layer=1), np=NP, cwd=out, timeout=1200)
+    leg_texts = [text]
     stopped = [l for l in text.splitlines() if l.startswith("ground: leg stopped after layer 1/2")]
     check(len(stopped) == 1 and not (out / "ground.dump").exists(), "the first leg: stopped after layer 1, no ground",
           "one 'leg stopped' line, no ground.dump", f"{len(stopped)} line(s), ground.dump "
           f"{'written' if (out / 'ground.dump').exists() else 'absent'}")
     check((out / "layer_1.restart").is_file(), "the first leg's restart", "layer_1.restart", sorted(
         p.name for p in out.iterdir()))
-    run(DECKS / "ground/in.ground", dict(base, out=out, resume_layer=1), np=NP, cwd=out, timeout=1200)
+    _, text = run(DECKS / "ground/in.ground", dict(base, out=out, resume_layer=1), np=NP, cwd=out, timeout=1200)
+    leg_texts.append(text)
+    layer_tables(straight_text, leg_texts, out)
     left = sorted(p.name for p in out.iterdir() if "restart" in p.name and p.name != "ground.restart")
     check(left == [f"layer_{LAYERS}.restart"], "layer restarts left (each written whole, then renamed)",
           f"layer_{LAYERS}.restart", left)
@@ -117,6 +123,43 @@ def legs():
     (_, _, _, e_straight), (_, _, _, e_legs) = (epb_post.planar_void_ratio_bands(p, 5) for p in grounds)
     check(abs(e_legs - e_straight) <= 0.005, "mean planar void ratio, two legs against straight",
           f"{e_straight:.4f} +/- 0.005 (the seeds' scatter of a tiny ground)", f"{e_legs:.4f}")
+
+
+def ground_log(logs, out_prefix, expect_ok=True):
+    """post/ground_log.py on logs; returns (rc, output, table rows)."""
+    p = subprocess.run([sys.executable, str(POST / "ground_log.py"), *map(str, logs), "--out", str(out_prefix)],
+                       capture_output=True, text=True)
+    if expect_ok:
+        check(p.returncode == 0, f"ground_log.py on {len(logs)} log(s): exit status", 0,
+              p.returncode if p.returncode == 0 else f"{p.returncode}: {p.stderr.strip()[-300:]}")
+    rows = epb_post.read_rows(out_prefix.with_suffix(".csv")) if p.returncode == 0 else []
+    return p.returncode, p.stdout + p.stderr, rows
+
+
+def layer_tables(straight_text, leg_texts, out):
+    """post/ground_log.py reads the same layers from the straight run's log
+    as from the two legs' logs; a leg stopped inside a layer is passed over
+    for the next leg's; a layer finished in two logs is refused."""
+    logs = out / "logs"
+    logs.mkdir()
+    straight, leg1, leg2, cut = (logs / n for n in ("straight.log", "leg1.log", "leg2.log", "cut.log"))
+    straight.write_text(straight_text)
+    leg1.write_text(leg_texts[0])
+    leg2.write_text(leg_texts[1])
+    # the straight run as if stopped inside layer 2: the resumed leg makes it
+    cut.write_text(straight_text[: straight_text.index(f"ground: layer 2/{LAYERS} written")])
+    keys = ("layer", "discs") if NP > 1 else ("layer", "discs", "steps", "plate_stress_Pa", "void_ratio_under_plate")
+    _, _, want = ground_log([straight], logs / "straight")
+    check([r["layer"] for r in want] == [*map(str, range(1, LAYERS + 1)), "final"],
+          "layers in the straight run's table", f"1..{LAYERS} and final", [r["layer"] for r in want])
+    for name, pair in (("two legs", [leg1, leg2]), ("a leg stopped inside layer 2, then resumed", [cut, leg2])):
+        _, _, got = ground_log(pair, logs / pair[0].stem)
+        differ = [(w["layer"], k, w[k], g[k]) for w, g in zip(want, got) for k in keys if w[k] != g[k]]
+        check(len(got) == len(want) and not differ, f"ground_log.py rows, {name} against straight ({', '.join(keys)})",
+              "the same", differ[:3] or f"{len(got)} rows against {len(want)}")
+    rc, text, _ = ground_log([straight, leg2], logs / "twice", expect_ok=False)
+    check(rc != 0 and "layer 2 was finished in two logs" in text, "ground_log.py given layer 2 finished twice",
+          "exit != 0, one line naming the layer and both logs", f"exit {rc}: {text.strip()[-200:]}")
 
 
 def plate_stress():
