@@ -16,7 +16,9 @@ settle ran without local damping.
 
 legs: the same tiny ground made straight and in two legs (stop after layer
 1, resume from its restart; then resumed after the last layer, which runs
-the final settle alone): on 1 rank ground.dump and ground.data are
+the final settle alone, and once more with local damping in that settle,
+-var final_damping 0.7, which must give the same ground within 0.0005 in
+void ratio): on 1 rank ground.dump and ground.data are
 identical byte for byte, and post/ground_log.py reads the same layer table
 (discs, steps, plate stress, void ratio) from the legs' logs as from the
 straight run's, also when a leg stopped inside a layer; on several ranks (the restart deals particles out
@@ -108,6 +110,7 @@ def legs():
     n_last, n_legs = (len(epb_post.read_dump(d / "ground.dump")["x"]) for d in (last, out))
     check(not made and n_last == n_legs, "resumed after the last layer: no layer made, the same discs",
           f"no 'ground: layer' line, {n_legs} discs", f"{len(made)} line(s), {n_last} discs")
+    final_damping(last, base)
     if NP == 1:
         for name in ("ground.dump", "ground.data"):
             same = filecmp.cmp(out / name, straight / name, shallow=False)
@@ -123,6 +126,30 @@ def legs():
     (_, _, _, e_straight), (_, _, _, e_legs) = (epb_post.planar_void_ratio_bands(p, 5) for p in grounds)
     check(abs(e_legs - e_straight) <= 0.005, "mean planar void ratio, two legs against straight",
           f"{e_straight:.4f} +/- 0.005 (the seeds' scatter of a tiny ground)", f"{e_legs:.4f}")
+
+
+def final_damping(reference, base):
+    """The final settle with local damping 0.7 first (-var final_damping),
+    from the same state after the last layer as reference's (undamped):
+    settled, the same discs, and the same ground within a tenth of the
+    seeds' scatter of the mean planar void ratio (0.005, the legs' tolerance
+    below; measured on the small scene, 3 seeds: 1.6e-4, bench/README.md)."""
+    out = workdir("ground_final_damped")
+    shutil.copy(reference / f"layer_{LAYERS}.restart", out / f"layer_{LAYERS}.restart")
+    _, text = run(DECKS / "ground/in.ground", dict(base, out=out, resume_layer=LAYERS, final_damping=0.7), np=NP,
+                  cwd=out, timeout=1200)
+    said = [l for l in text.splitlines() if l.startswith("ground: final settle with local damping 0.7")]
+    info = epb_post.read_csv(out / "ground_info.csv")
+    ke_tol = 1e-6  # the deck's default, as main() checks
+    check(len(said) == 1 and info["ke_ratio"][0] <= ke_tol and info["final_damping"][0] == 0.7,
+          "final settle with local damping 0.7: said, settled, recorded",
+          f"one line, ke ratio <= {ke_tol:g}, final_damping 0.7 in ground_info.csv",
+          f"{len(said)} line(s), ke ratio {info['ke_ratio'][0]:.3g}, final_damping {info['final_damping'][0]:g}")
+    grounds = [epb_post.read_dump(d / "ground.dump") for d in (reference, out)]
+    (_, _, _, e_ref), (_, _, _, e_damped) = (epb_post.planar_void_ratio_bands(p, 5) for p in grounds)
+    check(len(grounds[0]["x"]) == len(grounds[1]["x"]) and abs(e_damped - e_ref) <= 0.0005,
+          "final settle damped against undamped, from the same state: discs, mean planar void ratio",
+          f"{len(grounds[0]['x'])}, {e_ref:.5f} +/- 0.0005", f"{len(grounds[1]['x'])}, {e_damped:.5f}")
 
 
 def ground_log(logs, out_prefix, expect_ok=True):
