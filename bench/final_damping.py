@@ -18,7 +18,6 @@ seeds; the floor beside them is the reference's scatter over the seeds
 """
 import argparse
 import pathlib
-import re
 import shutil
 import subprocess
 import sys
@@ -29,9 +28,6 @@ import numpy as np
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "post"))
 import epb_post  # noqa: E402
-
-LOOP = re.compile(r"^Loop time of \S+ on \d+ procs for (\d+) steps", re.M)
-
 
 def run_ground(a, out, variables):
     out.mkdir(parents=True, exist_ok=True)
@@ -88,7 +84,7 @@ def main(argv=None):
             wall, text = run_ground(a, out, {"seed": seed, "resume_layer": a.layers, "final_damping": value})
             p = epb_post.read_dump(out / "ground.dump")
             info = epb_post.read_csv(out / "ground_info.csv")
-            results[seed, value] = {"wall": wall, "steps": sum(int(n) for n in LOOP.findall(text)), "dump": p,
+            results[seed, value] = {"wall": wall, "steps": sum(k for _, _, k, _ in epb_post.loop_times(text)), "dump": p,
                                     "ke_ratio": float(info["ke_ratio"][0]),
                                     "bands": epb_post.planar_void_ratio_bands(p, 10)}
             print(f"final_damping.py: seed {seed}, final_damping {value:g}: {results[seed, value]['steps']} steps, "

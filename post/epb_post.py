@@ -208,6 +208,15 @@ def write_csv(path, header, rows):
         w.writerows(rows)
 
 
+LOOP_TIME = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", re.M)
+
+
+def loop_times(text):
+    """Every timed run of a LIGGGHTS log's text, as (seconds, ranks, steps,
+    atoms) from its "Loop time of ..." line."""
+    return [(float(t), int(n), int(k), int(a)) for t, n, k, a in LOOP_TIME.findall(text)]
+
+
 def read_rows(path):
     """A CSV with a header as a list of {column: text} rows (the reports'
     tables, read as written)."""

@@ -22,7 +22,6 @@ import sys
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import epb_post  # noqa: E402
 
-LOOP = re.compile(r"Loop time of (\S+) on (\d+) procs for (\d+) steps")
 LAYER_START = re.compile(r"ground: layer (\d+)/(\d+): (\d+) particles$")
 LAYER_PLATE = re.compile(r"ground: layer (\d+)/\d+: plate at z (\S+) m .*void ratio below it (\S+), plate stress (\S+) Pa")
 LAYER_WRITTEN = re.compile(r"ground: layer (\d+)/\d+ written")
@@ -56,10 +55,10 @@ def layers_of_log(path):
             current["discs"] = int(m[1])
             done["final"] = current
             current = None
-        elif (m := LOOP.match(line)) and current:
-            current["steps"] += int(m[3])
-            current["run_s"] += float(m[1])
-            ranks = int(m[2])
+        elif current and (loop := epb_post.loop_times(line)):
+            seconds, ranks, steps, _ = loop[0]
+            current["steps"] += steps
+            current["run_s"] += seconds
     for row in done.values():
         row.update(log=str(path), ranks=ranks)
     return done

@@ -54,7 +54,7 @@ def main():
     _, text = run(DECKS / "ground/in.ground", {"scene": "tiny", "out": OUT, "layers": LAYERS,
                                                "python": sys.executable, **DECK_VARS}, np=NP, cwd=OUT,
                   timeout=1200)
-    steps = sum(int(n) for n in re.findall(r"^Loop time .* for (\d+) steps", text, re.M))
+    steps = sum(k for _, _, k, _ in epb_post.loop_times(text))
     print(f"total steps of the generation: {steps}", flush=True)
     damped = [l for l in text.splitlines() if l.startswith("ground: local damping")]
     check(len(damped) == 1 and damped[0].endswith("off for the final settle"),
