@@ -29,6 +29,7 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "post"))
 import epb_post  # noqa: E402
 
+
 def run_ground(a, out, variables):
     out.mkdir(parents=True, exist_ok=True)
     v = {"scene": a.scene, "layers": a.layers, "out": out, "python": sys.executable, **variables}

@@ -2,9 +2,10 @@
 """Per-layer table of a ground generation, read from the LIGGGHTS logs of
 decks/ground/in.ground (one log per leg, in the order the legs ran; plain
 or .xz): the discs, steps and run time of each layer, the plate's stress
-and the planar void ratio under it, and the final settle.  A layer counts when its log
-says it was written; a layer a stopped leg left unfinished is passed over
-(the next leg made it again from the restart before it).
+and the planar void ratio under it, and the final settle.  A layer
+counts when its log says it was written; a layer a stopped leg left
+unfinished is passed over (the next leg made it again from the restart
+before it).
 
   ground_log.py runs/ground/log.ground --out doc/results/ground/log_small
   ground_log.py data/paper_ground/logs/log.ground_leg*.xz --out doc/results/ground/log_paper
@@ -22,8 +23,8 @@ import sys
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import epb_post  # noqa: E402
 
-LAYER_START = re.compile(r"ground: layer (\d+)/(\d+): (\d+) particles$")
-LAYER_PLATE = re.compile(r"ground: layer (\d+)/\d+: plate at z (\S+) m .*void ratio below it (\S+), plate stress (\S+) Pa")
+LAYER_START = re.compile(r"ground: layer (\d+)/\d+: (\d+) particles$")
+LAYER_PLATE = re.compile(r"ground: layer \d+/\d+: plate at z .*void ratio below it (\S+), plate stress (\S+) Pa")
 LAYER_WRITTEN = re.compile(r"ground: layer (\d+)/\d+ written")
 FINAL_START = re.compile(r"ground: local damping .* off for the final settle")
 DONE = re.compile(r"ground: done: (\d+) particles")
@@ -42,10 +43,9 @@ def layers_of_log(path):
     done, current, ranks = {}, None, None
     for line in read_text(path).splitlines():
         if m := LAYER_START.match(line):
-            current = {"layer": int(m[1]), "layers": int(m[2]), "discs": int(m[3]), "steps": 0, "run_s": 0.0}
-        elif m := LAYER_PLATE.match(line):
-            if current:
-                current.update(plate_z=float(m[2]), void_ratio=float(m[3]), plate_stress=float(m[4]))
+            current = {"layer": int(m[1]), "discs": int(m[2]), "steps": 0, "run_s": 0.0}
+        elif (m := LAYER_PLATE.match(line)) and current:
+            current.update(void_ratio=float(m[1]), plate_stress=float(m[2]))
         elif (m := LAYER_WRITTEN.match(line)) and current and int(m[1]) == current["layer"]:
             done[current["layer"]] = current
             current = None
@@ -91,7 +91,7 @@ def main(argv=None):
               "void_ratio_under_plate", "ranks", "log"]
     table = []
     for r in rows:
-        per_10k = r["run_s"] / 60 / (r["discs"] / 1e4)
+        r["per_10k"] = per_10k = r["run_s"] / 60 / (r["discs"] / 1e4)
         rate = r["steps"] * r["discs"] / r["run_s"] if r["run_s"] > 0 else 0.0
         table.append([r["layer"], r["discs"], r["steps"], f"{r['run_s']:.1f}", f"{per_10k:.3g}", f"{rate:.4g}",
                       f"{r.get('plate_stress', float('nan')):.6g}", f"{r.get('void_ratio', float('nan')):.6g}",
@@ -108,7 +108,7 @@ def main(argv=None):
         stress = f"{r['plate_stress'] / 1e6:.3g}" if "plate_stress" in r else ""
         e = f"{r['void_ratio']:.4f}" if "void_ratio" in r else ""
         lines.append(f"| {r['layer']} | {r['discs']} | {r['steps']} | {r['run_s'] / 60:.1f} | "
-                     f"{r['run_s'] / 60 / (r['discs'] / 1e4):.2f} | {stress} | {e} |")
+                     f"{r['per_10k']:.2f} | {stress} | {e} |")
     a.out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
