@@ -5,6 +5,7 @@ areas pi r^2, the 2D model's measure.  Readers take LIGGGHTS text dumps
 (`dump custom ... id type x y z radius ...`) and the CSV files the decks write.
 """
 import csv
+import lzma
 import pathlib
 import re
 
@@ -209,6 +210,14 @@ def write_csv(path, header, rows):
 
 
 LOOP_TIME = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", re.M)
+
+
+def read_log(path):
+    """A LIGGGHTS log's text, plain or xz-compressed (as data/ keeps them)."""
+    path = pathlib.Path(path)
+    if path.suffix == ".xz":
+        return lzma.decompress(path.read_bytes()).decode(errors="replace")
+    return path.read_text(errors="replace")
 
 
 def loop_times(text):

@@ -15,7 +15,6 @@ engine's own clock; the setup between runs and the writing of restarts are
 left out, and a run stopped by SIGSTOP counts its pause).
 """
 import argparse
-import lzma
 import pathlib
 import re
 import sys
@@ -30,18 +29,11 @@ FINAL_START = re.compile(r"ground: local damping .* off for the final settle")
 DONE = re.compile(r"ground: done: (\d+) particles")
 
 
-def read_text(path):
-    """A log, plain or xz-compressed (as data/paper_ground/logs keeps them)."""
-    if path.suffix == ".xz":
-        return lzma.decompress(path.read_bytes()).decode(errors="replace")
-    return path.read_text(errors="replace")
-
-
 def layers_of_log(path):
     """{layer: row} for the layers this log finished, and the final settle's
     row if it ran to the end ('final' key)."""
     done, current, ranks = {}, None, None
-    for line in read_text(path).splitlines():
+    for line in epb_post.read_log(path).splitlines():
         if m := LAYER_START.match(line):
             current = {"layer": int(m[1]), "discs": int(m[2]), "steps": 0, "run_s": 0.0}
         elif (m := LAYER_PLATE.match(line)) and current:

@@ -10,13 +10,15 @@ tiny ground (fixture of test_ground.py), two cases side by side:
      resumes from its end restart, the truncated file passed over, reaches
      0.5 m exactly, its history goes on without a gap or a step back,
      present + removed = initial at every row, and its wall time adds to
-     the first run's;
+     the first run's;  post/case_cost.py reads each leg's advance from its
+     log: from the placed face to 0.4 m, then from 0.4 to 0.5 m;
   3. run again unchanged: nothing is rerun (every case reported done);
   4. run with another --tunnel-var: refused in one line, the case untouched.
 
   test_run_demo.py --np N --ground DIR
 """
 import pathlib
+import re
 import subprocess
 import sys
 
@@ -50,6 +52,22 @@ def case_dir(runs, mu):
     return runs / "tiny" / f"tunnel_mu{mu}"
 
 
+def check_cost(out, face_from, face_to):
+    """post/case_cost.py on a case's log: the leg began at face_from and
+    ended at face_to (prototype m), so its advance is their difference."""
+    p = subprocess.run([sys.executable, str(POST / "case_cost.py"), str(out), "--out", str(out / "cost")],
+                       capture_output=True, text=True)
+    check(p.returncode == 0, f"case_cost.py on {out.name} exit status", 0, f"{p.returncode}: {p.stderr[-300:]}")
+    row = epb_post.read_csv(out / "cost.csv")
+    got_from, advance = float(row["face_from_proto"][0]), float(row["advance_proto"][0])
+    # the face moves a fixed distance per step; the leg's runs end on the milestone
+    check(abs(got_from - face_from) <= 1e-3, f"{out.name}: case_cost's first face [m, prototype]",
+          f"{face_from:.4f} +/- 0.001", f"{got_from:.4f}")
+    check(abs(advance - (face_to - face_from)) <= 0.005 * (face_to - face_from),
+          f"{out.name}: case_cost's advance [m, prototype]", f"{face_to - face_from:.4f} +/- 0.5 %", f"{advance:.4f}")
+    return advance
+
+
 def main():
     runs = workdir("run_demo")
     (runs / "tiny").mkdir()
@@ -67,6 +85,9 @@ def main():
         check(len(progress) >= 2, f"progress lines (face, %, ETA) in case {mu}'s console.txt", ">= 2", len(progress))
         first_wall[mu] = float((out / "wall_time.txt").read_text())
         check(first_wall[mu] > 0, f"case {mu} wall time [s]", "> 0", first_wall[mu])
+        sc = epb_post.read_scene(out)
+        placed = float(re.search(r"placed at face x = (\S+) m", (out / "log.tunnel").read_text()).group(1))
+        check_cost(out, placed / sc["lambda"], 0.4)
     plots = runs / "tiny" / "plots"
     for name in ("settlement_all.png", "points_vertical.png", "ground_profile.png"):
         check((plots / name).exists(), f"plot {name}", "written", "yes" if (plots / name).exists() else "missing")
@@ -111,6 +132,7 @@ def main():
         wall = float((out / "wall_time.txt").read_text())
         check(wall > first_wall[mu], f"case {mu}: wall time after the resumed run [s]",
               f"> the first run's {first_wall[mu]:.0f}", f"{wall:.0f}")
+        check_cost(out, 0.4, 0.5)
         print(f"case {mu}: {len(rows)} history rows")
 
     _, text = demo(runs, "0.4,0.5")
@@ -126,6 +148,13 @@ def main():
           f"exit {rc}, {lines[:1] or text[-300:]}")
     after = (case_dir(runs, "0.5") / "history.csv").stat().st_mtime
     check(after == before, "the refused case's history", "untouched", "untouched" if after == before else "changed")
+
+    # a folder that is not a tunnel case: one line naming it
+    p = subprocess.run([sys.executable, str(POST / "case_cost.py"), str(runs / "tiny" / "plots")],
+                       capture_output=True, text=True)
+    err = p.stderr.strip().splitlines()
+    check(p.returncode != 0 and len(err) == 1 and "plots: no scene.csv" in err[0], "case_cost.py on a plots folder",
+          "exit != 0, one line naming the folder and scene.csv", f"exit {p.returncode}: {err}")
 
 
 if __name__ == "__main__":
