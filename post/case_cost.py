@@ -8,24 +8,25 @@ measured without driving it to the end.
 
   case_cost.py runs/small/tunnel_mu0.5 runs/small_seed2/tunnel_mu0* --to 3.4 --out doc/results/cost/small
 
-The face's travel per step comes from the progress lines of fix
-tunnel_advance (`tunnel_advance ID: step S face X m of ...`, every
--var progress steps), the steps from the Loop time lines; a resumed case's
-log.tunnel holds its last leg only, and the rate is that leg's.  With --to,
-the hours from the face's first position in the log to that prototype
-position are projected at the measured rate, and labelled so.
+The face's travel per step comes from the thermo rows (the column of fix
+tunnel_advance: its face x, at every -var progress steps and each run's
+end), the steps and seconds from the Loop time lines of the runs that
+finished (a killed run has none, and its steps are not counted); a
+resumed case's log.tunnel holds its last leg only, and the rate is that
+leg's.  With --to, the hours from the face's first position in the log to
+that prototype position are projected at the measured rate, and labelled
+so.
 """
 import argparse
 import pathlib
 import re
 import sys
 
-import numpy as np
-
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import epb_post  # noqa: E402
 
-PROGRESS = re.compile(r"^tunnel_advance \S+: step (\d+) face (\S+) m of", re.M)
+# the fix's ID, from its setup line (a case's first leg) or its progress lines
+FIX_ID = re.compile(r"^(?:fix )?tunnel_advance (\S+): (?:placed at face|step \d+ face)", re.M)
 HEADER = ["case", "particles", "d_over_d50", "ranks", "steps", "seconds", "face_from_proto", "advance_proto",
           "hours_per_proto_metre", "to_proto", "hours_to_projected"]
 
@@ -40,32 +41,47 @@ def case_cost(case, to=None):
     lam, d50 = sc["lambda"], sc["d50"]
     text = epb_post.read_log(log)
     runs = epb_post.loop_times(text)
-    progress = [(int(s), float(x)) for s, x in PROGRESS.findall(text)]
-    if len(progress) < 2:
-        sys.exit(f"case_cost: {log}: {len(progress)} progress line(s) of fix tunnel_advance, two or more needed "
-                 "(run the case with a smaller -var progress)")
     ranks = {n for _, n, _, _ in runs}
     if len(ranks) != 1:
-        sys.exit(f"case_cost: {log}: runs on {sorted(ranks)} ranks in one log; give one rank count per case")
-    (s0, x0), (s1, x1) = progress[0], progress[-1]
-    per_step = (x1 - x0) / (s1 - s0)
+        sys.exit(f"case_cost: {log}: runs on {sorted(ranks) or 'no'} ranks in one log (a Loop time line per "
+                 "finished run; a killed run has none); give a log of finished runs on one rank count")
+    steps_faces = face_by_step(text, log)
+    (s0, x0), (s1, x1) = steps_faces[0], steps_faces[-1]
     steps = sum(k for _, _, k, _ in runs)
     seconds = sum(t for t, _, _, _ in runs)
-    advance = steps * per_step / lam
-    # the face where the log's runs began: the first progress line, less the
-    # travel of the steps before it in the log's first run
-    face_from = (x0 - (s0 - first_run_start(text, s0)) * per_step) / lam
+    # the face moves a fixed distance per step (fix tunnel_advance); the
+    # travel is that of the runs timed, in prototype metres
+    advance = steps * (x1 - x0) / (s1 - s0) / lam
+    face_from = x0 / lam
     hours_per_metre = seconds / 3600.0 / advance
     hours_to = (to - face_from) * hours_per_metre if to is not None else float("nan")
     return [str(case), int(sc["particles"]), sc["diameter"] / d50, ranks.pop(), steps, seconds,
             face_from, advance, hours_per_metre, to if to is not None else float("nan"), hours_to]
 
 
-def first_run_start(text, first_progress):
-    """The step at which the log's first run began: the first row of its first
-    thermo table (without a thermo table, the first progress line's step)."""
-    m = re.search(r"^\s*Step\s.*\n\s*(\d+)\s", text, re.M)
-    return int(m.group(1)) if m else first_progress
+def face_by_step(text, log):
+    """(step, face x) at every thermo row of the log: the column of fix
+    tunnel_advance (named by its ID, as the fix's own lines give it),
+    printed to 8 digits where its progress lines give 4."""
+    m = FIX_ID.search(text)
+    if not m:
+        sys.exit(f"case_cost: {log}: no setup or progress line of fix tunnel_advance (not a tunnel case's log, "
+                 "or one run with -var progress 0)")
+    fix_id, head, rows = m.group(1), None, []
+    for line in text.splitlines():
+        cells = line.split()
+        if cells[:1] == ["Step"]:
+            if fix_id not in cells:
+                sys.exit(f"case_cost: {log}: no thermo column {fix_id} (the face of fix tunnel_advance {fix_id}); "
+                         f"the tunnel deck's thermo_style prints f_{fix_id}")
+            head, col = cells, cells.index(fix_id)
+        elif line.startswith("Loop time"):
+            head = None
+        elif head and len(cells) == len(head) and cells[0].isdigit():
+            rows.append((int(cells[0]), float(cells[col])))
+    if len(rows) < 2 or rows[-1][0] == rows[0][0]:
+        sys.exit(f"case_cost: {log}: {len(rows)} thermo row(s) of a run, two steps apart or more needed")
+    return rows
 
 
 def main(argv=None):

@@ -63,8 +63,8 @@ def check_cost(out, face_from, face_to):
     # the face moves a fixed distance per step; the leg's runs end on the milestone
     check(abs(got_from - face_from) <= 1e-3, f"{out.name}: case_cost's first face [m, prototype]",
           f"{face_from:.4f} +/- 0.001", f"{got_from:.4f}")
-    check(abs(advance - (face_to - face_from)) <= 0.005 * (face_to - face_from),
-          f"{out.name}: case_cost's advance [m, prototype]", f"{face_to - face_from:.4f} +/- 0.5 %", f"{advance:.4f}")
+    check(abs(advance - (face_to - face_from)) <= 0.001 * (face_to - face_from),
+          f"{out.name}: case_cost's advance [m, prototype]", f"{face_to - face_from:.5f} +/- 0.1 %", f"{advance:.5f}")
     return advance
 
 
