@@ -32,8 +32,11 @@ HEADER = ["case", "particles", "d_over_d50", "ranks", "steps", "seconds", "face_
 
 
 def case_cost(case, to=None):
-    """One case's row of HEADER from its scene.csv and log.tunnel."""
+    """One case's row of HEADER from its scene.csv and log.tunnel (or
+    log.tunnel.xz, as a log kept in doc/results is)."""
     scene, log = case / "scene.csv", case / "log.tunnel"
+    if not log.exists() and log.with_suffix(".tunnel.xz").exists():
+        log = log.with_suffix(".tunnel.xz")
     for f in (scene, log):
         if not f.exists():
             sys.exit(f"case_cost: {case}: no {f.name} (a folder of decks/tunnel/in.tunnel asked)")
