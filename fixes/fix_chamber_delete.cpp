@@ -1,10 +1,19 @@
 // fix chamber_delete: the screw conveyor of the EPB machine.
 //
-// Rate mode (the paper's): soil enters the chamber at advance rate times
-// diameter (0.03 m2/s at paper scale); the same area is removed.  The target
-// is tied to the distance the machine has travelled, so a stalled machine
-// removes nothing and "within 5 % over any 0.1 m of advance" holds by
-// construction up to one particle's area.
+// Balance mode (the decks' default): the paper keeps the earth pressure
+// balance by deleting soil at the rate the face imports it.  What the face
+// imports is measured, not prescribed: the chamber's particle area is held
+// at the fill it had when the drive started, and each removal deletes what
+// exceeds it.  How much of the swept soil enters the chamber, and how much
+// the face pushes into the ground, is then the soil's answer; a prescribed
+// rate decides it instead (it is the ground outside the zone that takes up
+// any difference between the rate and what the face cuts).
+// Rate mode: the paper's 0.03 m2/s read as a gross rate, speed x diameter,
+// the area the face sweeps; with the voids in it that is 1 + e times the
+// solid the face cuts.  Solid mode: the same times (1 - n), n the planar
+// porosity of the undisturbed ground at the tunnel.  Both targets are tied
+// to the distance the machine has travelled, so a stalled machine removes
+// nothing and the removed area stays within one particle of the target.
 // Pressure mode: the removal rate is the nominal rate scaled by
 // 1 + gain * (p - p_target) / p_target (clamped to [0, 10]), where p is the
 // normal force on the bulkhead mesh per unit area: more is removed when the
@@ -23,6 +32,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <vector>
 
@@ -56,7 +66,11 @@ FixChamberDelete::FixChamberDelete(LAMMPS *lmp, int narg, char **arg)
       pressure_id_(nullptr),
       pressure_fix_(nullptr),
       every_(100),
-      pressure_mode_(false),
+      mode_(RATE),
+      porosity_(-1.0),
+      fill_(NAN),
+      chamber_area_(NAN),
+      start_travelled_(NAN),
       area_per_metre_(-1.0),
       p_target_(-1.0),
       gain_(1.0),
@@ -75,8 +89,11 @@ FixChamberDelete::FixChamberDelete(LAMMPS *lmp, int narg, char **arg)
     if (strcmp(key, "tunnel") == 0) {
       tunnel_id_ = strdup(val);
     } else if (strcmp(key, "mode") == 0) {
-      static const char *const modes[] = {"rate", "pressure", nullptr};
-      pressure_mode_ = choice(error, this, key, val, modes) == 1;
+      static const char *const modes[] = {"rate", "pressure", "balance", "solid", nullptr};
+      mode_ = static_cast<Mode>(choice(error, this, key, val, modes));
+    } else if (strcmp(key, "porosity") == 0) {
+      porosity_ = number(error, this, key, val, NONNEGATIVE);
+      if (porosity_ >= 1.0) fail(error, this, std::string("porosity ") + val + " must be below 1");
     } else if (strcmp(key, "rate") == 0) {
       rate = number(error, this, key, val, NONNEGATIVE);
     } else if (strcmp(key, "every") == 0) {
@@ -96,8 +113,10 @@ FixChamberDelete::FixChamberDelete(LAMMPS *lmp, int narg, char **arg)
   if (!tunnel_id_) fail(error, this, "missing required keyword 'tunnel'");
   tunnel_ =
       static_cast<FixTunnelAdvance *>(other_fix(error, modify, this, "tunnel", tunnel_id_, "tunnel_advance"));
-  if (pressure_mode_ && p_target_ < 0.0) fail(error, this, "mode pressure needs keyword 'pressure'");
-  if (pressure_mode_ && !pressure_id_) fail(error, this, "mode pressure needs keyword 'bulkhead'");
+  if (mode_ == PRESSURE && p_target_ < 0.0) fail(error, this, "mode pressure needs keyword 'pressure'");
+  if (mode_ == PRESSURE && !pressure_id_) fail(error, this, "mode pressure needs keyword 'bulkhead'");
+  if (mode_ == SOLID && porosity_ < 0.0)
+    fail(error, this, "mode solid needs keyword 'porosity' (the ground's planar porosity at the tunnel)");
   if (pressure_id_)
     pressure_fix_ = other_fix(error, modify, this, "bulkhead", pressure_id_, "mesh/surface/stress");
   // rate [m2/s] at the machine's speed is area_per_metre * speed
@@ -108,13 +127,16 @@ FixChamberDelete::FixChamberDelete(LAMMPS *lmp, int narg, char **arg)
   } else {
     area_per_metre_ = tunnel_->diameter();  // what the face sweeps
   }
+  if (mode_ == SOLID) area_per_metre_ *= 1.0 - porosity_;
 
   restart_global = 1;
   force_reneighbor = 1;
   next_reneighbor = -1;
   scalar_flag = 1;  // particles removed
   vector_flag = 1;
-  size_vector = 7;  // removed, area removed, target area, pressure, in chamber, deficit, own time [s]
+  // removed, area removed, target area, pressure, in chamber, deficit,
+  // chamber area, excavation ratio, fill, own time [s] (last, as every fix's)
+  size_vector = 10;
   global_freq = 1;
   extscalar = 0;
   extvector = 0;
@@ -140,6 +162,20 @@ void FixChamberDelete::setup(int /*vflag*/) {
   // the advance made before this fix existed was not imported by it; kept
   // across runs and restarts so that no advance between runs is dropped
   if (std::isnan(last_travelled_)) last_travelled_ = tunnel_->travelled();
+  if (std::isnan(start_travelled_)) start_travelled_ = tunnel_->travelled();
+  // the chamber as the machine was placed (tunnel_advance clears its
+  // footprint in setup_pre_exchange, before this): full of soil
+  if (std::isnan(fill_)) {
+    fill_ = chamber_area_ = chamber_area();
+    if (mode_ == BALANCE && comm->me == 0) {
+      char msg[200];
+      snprintf(msg, sizeof msg,
+               "fix chamber_delete %s: balance mode holds the chamber's fill, %.9g m2 of particles\n", id,
+               fill_);
+      if (screen) fputs(msg, screen);
+      if (logfile) fputs(msg, logfile);
+    }
+  }
   next_reneighbor = (update->ntimestep / every_ + 1) * every_;
   check_nothing_lost();
 }
@@ -198,13 +234,38 @@ void FixChamberDelete::pre_exchange() {
   last_travelled_ = tunnel_->travelled();
   double factor = 1.0;
   pressure_ = mean_pressure();
-  if (pressure_mode_ && std::isfinite(pressure_))
+  if (mode_ == PRESSURE && std::isfinite(pressure_))
     factor = std::min(std::max(1.0 + gain_ * (pressure_ - p_target_) / p_target_, 0.0), MAX_RATE_FACTOR);
-  target_area_ += factor * area_per_metre_ * advance;
+  // balance: what the face brought in since the last removal is what the
+  // chamber holds above its fill (nothing when the chamber runs short)
+  if (mode_ == BALANCE)
+    target_area_ = removed_area_ + std::max(chamber_area() - fill_, 0.0);
+  else
+    target_area_ += factor * area_per_metre_ * advance;
   check_nothing_lost();
   const bigint before = removed_;
   remove(target_area_ - removed_area_);
   expected_ -= removed_ - before;
+  chamber_area_ = chamber_area();
+}
+
+// Particle area [m2] whose centres are in the chamber, over all ranks.
+double FixChamberDelete::chamber_area() {
+  double mine = 0.0, all = 0.0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if ((atom->mask[i] & groupbit) && tunnel_->in_chamber(atom->x[i][0], atom->x[i][2]))
+      mine += M_PI * atom->radius[i] * atom->radius[i];
+  MPI_Allreduce(&mine, &all, 1, MPI_DOUBLE, MPI_SUM, world);
+  return all;
+}
+
+// Solid area removed over the solid area of the undisturbed ground the face
+// has swept since this fix first ran, (1 - n) D x travel; -1 without
+// 'porosity' or before any advance.
+double FixChamberDelete::excavation_ratio() {
+  const double swept = tunnel_->diameter() * (tunnel_->travelled() - start_travelled_);
+  if (porosity_ < 0.0 || !(swept > 0.0)) return -1.0;
+  return removed_area_ / ((1.0 - porosity_) * swept);
 }
 
 void FixChamberDelete::remove(double area_wanted) {
@@ -268,10 +329,11 @@ void FixChamberDelete::remove(double area_wanted) {
 // version 1 (no version field) starts with the target area, never negative.
 // Version 2 adds the pressure servo's state (its running sum, sample count
 // and last mean) and the particle count, so a resumed run takes the same
-// servo decisions as a straight one.
+// servo decisions as a straight one; version 3 the balance fill, the
+// chamber area and the travel at the drive's start.
 namespace {
-const double RESTART_VERSION = -2.0;
-const int RESTART_SIZE = 10;
+const double RESTART_VERSION = -3.0;
+const int RESTART_SIZE = 13;
 }  // namespace
 
 void FixChamberDelete::write_restart(FILE *fp) {
@@ -284,7 +346,10 @@ void FixChamberDelete::write_restart(FILE *fp) {
                                      static_cast<double>(pressure_samples_),
                                      pressure_,
                                      static_cast<double>(expected_),
-                                     static_cast<double>(in_chamber_)};
+                                     static_cast<double>(in_chamber_),
+                                     fill_,
+                                     chamber_area_,
+                                     start_travelled_};
   if (comm->me == 0) {
     int size = sizeof(list);
     fwrite(&size, sizeof(int), 1, fp);
@@ -296,8 +361,8 @@ void FixChamberDelete::restart(char *buf) {
   const double *list = reinterpret_cast<double *>(buf);
   if (list[0] != RESTART_VERSION)
     epb_args::fail(error, this,
-                   "restart record is of an older version (without the pressure servo's state): "
-                   "resume from a restart this version wrote, or start from the ground");
+                   "restart record is of an older version (without the balance fill or the pressure "
+                   "servo's state): resume from a restart this version wrote, or start from the ground");
   target_area_ = list[1];
   removed_area_ = list[2];
   removed_ = static_cast<bigint>(list[3]);
@@ -307,6 +372,9 @@ void FixChamberDelete::restart(char *buf) {
   pressure_ = list[7];
   expected_ = static_cast<bigint>(list[8]);
   in_chamber_ = static_cast<int>(list[9]);
+  fill_ = list[10];
+  chamber_area_ = list[11];
+  start_travelled_ = list[12];
 }
 
 double FixChamberDelete::compute_scalar() { return static_cast<double>(removed_); }
@@ -317,7 +385,8 @@ double FixChamberDelete::compute_vector(int n) {
       return static_cast<double>(removed_);
     case 1:
       return removed_area_;
-    case 2:
+    case 2:  // balance: what the face had brought in at the last removal
+      if (mode_ == BALANCE) return target_area_;
       return target_area_ + area_per_metre_ * (tunnel_->travelled() - last_travelled_);
     case 3:  // mean over the last removal interval; -1: no bulkhead mesh given
       return std::isfinite(pressure_) ? pressure_ : -1.0;
@@ -325,6 +394,12 @@ double FixChamberDelete::compute_vector(int n) {
       return in_chamber_;
     case 5:
       return compute_vector(2) - removed_area_;
+    case 6:
+      return chamber_area_;
+    case 7:
+      return excavation_ratio();
+    case 8:
+      return fill_;
     default:
       return epb_timer::slowest_rank(self_seconds_, world);
   }

@@ -1,6 +1,7 @@
 /* fix chamber_delete: excavation, removing particles from the soil chamber
-   of a fix tunnel_advance machine at the rate soil enters it (rate mode) or
-   as a servo on the chamber pressure (pressure mode).
+   of a fix tunnel_advance machine: what the face brings in (balance mode),
+   at a prescribed gross or solid rate (rate, solid modes) or as a servo on
+   the chamber pressure (pressure mode).
    See doc/fix_chamber_delete.md. */
 
 // clang-format off
@@ -44,23 +45,29 @@ class FixChamberDelete : public Fix {
   void check_nothing_lost();
   bigint expected_ = -1;  // particles that must be present (-1: not counted yet)
   void remove(double area_wanted);
+  double chamber_area();
+  double excavation_ratio();
 
   char *tunnel_id_;
   class FixTunnelAdvance *tunnel_;
   char *pressure_id_;  // mesh/surface/stress fix of the bulkhead (pressure mode)
   class Fix *pressure_fix_;
   int every_;  // steps between removals
-  bool pressure_mode_;
-  double area_per_metre_;  // [m2/m] area to remove per metre of advance (rate mode)
-  double p_target_;        // [Pa] chamber pressure to hold (pressure mode)
-  double gain_;            // removal rate change per relative pressure error
-  double thickness_;       // [m] slab thickness the pressure is per
-  double target_area_;     // [m2] area that should be gone by now
-  double removed_area_;    // [m2]
-  bigint removed_;         // particles
-  double last_travelled_;  // [m]
-  double pressure_;        // [Pa] last measured
-  int in_chamber_;         // particles in the chamber at the last removal
+  enum Mode { RATE, PRESSURE, BALANCE, SOLID } mode_;
+  double porosity_;         // planar porosity of the undisturbed ground at the tunnel (-1: not given)
+  double fill_;             // [m2] chamber particle area held in balance mode (NaN: not measured yet)
+  double chamber_area_;     // [m2] particle area in the chamber after the last removal
+  double start_travelled_;  // [m] machine travel when this fix first ran
+  double area_per_metre_;   // [m2/m] area to remove per metre of advance (rate, solid modes)
+  double p_target_;         // [Pa] chamber pressure to hold (pressure mode)
+  double gain_;             // removal rate change per relative pressure error
+  double thickness_;        // [m] slab thickness the pressure is per
+  double target_area_;      // [m2] area that should be gone by now
+  double removed_area_;     // [m2]
+  bigint removed_;          // particles
+  double last_travelled_;   // [m]
+  double pressure_;         // [Pa] last measured
+  int in_chamber_;          // particles in the chamber at the last removal
 };
 
 }  // namespace LAMMPS_NS

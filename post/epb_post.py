@@ -66,8 +66,10 @@ def friction_of(run):
 
 def read_scene(run):
     """A tunnel run's scene.csv (decks/tunnel/in.tunnel: lambda, diameter,
-    axis_z, surface_z, ..., particles, d50) as {name: float}."""
-    return {k: float(v[0]) for k, v in read_csv(pathlib.Path(run) / "scene.csv").items()}
+    axis_z, surface_z, ..., particles, d50, porosity, excavation) as {name:
+    float}, a word (the excavation mode) as a string."""
+    return {k: (float(v[0]) if v.dtype.kind == "f" else str(v[0]))
+            for k, v in read_csv(pathlib.Path(run) / "scene.csv").items()}
 
 
 def deck_variables(pairs):

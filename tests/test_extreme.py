@@ -134,7 +134,7 @@ def tunnel():
     check(vmax < 10 * speed, "largest particle speed at 1 m/s advance [m/s]", f"< {10 * speed:g}", f"{vmax:.3f}")
     check(rows[-1]["removed_area"] > 0, "area excavated at 1 m/s [m2]", "> 0", f"{rows[-1]['removed_area']:.3g}")
 
-    out, _, _ = drive("overdraw", removal_factor=5)
+    out, _, _ = drive("overdraw", excavation="rate", removal_factor=5)
     rows = bookkeeping(out, "removal 5x the swept rate")
     last = rows[-1]
     amax = math.pi * 0.009 ** 2 / 4
@@ -148,7 +148,7 @@ def tunnel():
 
     # over-full chamber: nothing is removed (removal_factor 0); the chamber
     # packs, the face pushes harder, nothing is lost or blows up
-    out, _, text = drive("overfull", removal_factor=0)
+    out, _, text = drive("overfull", excavation="rate", removal_factor=0)
     rows = bookkeeping(out, "no removal (over-full chamber)")
     check(rows[-1]["removed_area"] == 0.0, "area removed with removal_factor 0 [m2]", 0, rows[-1]["removed_area"])
     vmax = max(v for b in thermo_blocks(text) for v in b["vmax"])

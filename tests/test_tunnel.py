@@ -3,7 +3,9 @@
 
   invariants  machine advances exactly the set distance; exact particle
               bookkeeping (present + removed = initial) at every history row;
-              removed area within one particle of the imported area; no
+              balance (the default) holds the chamber within one disc of its
+              fill at every removal, rate and solid remove their targets
+              within one disc, the excavation ratio above 1.1 with rate; no
               particle centre inside the lining behind the bulkhead; the
               particles' VTK file, read by VTK, equals the text dump; the
               .pvd collections list every milestone's files
@@ -58,25 +60,31 @@ def drive(np=NP, **extra):
 
 
 def invariants():
-    out, text = drive()
+    """The default excavation (balance) holds the chamber at its fill; rate
+    and solid remove their prescribed areas; the bookkeeping and the
+    geometry hold in every mode."""
+    # history rows every 0.0002 m of prototype advance: more often than the
+    # 50-step removals (0.00038 m here), so every removal's chamber area is read
+    out, text = drive(history_dx=0.0002)
     s = epb_post.read_scene(out)
+    check(s["excavation"] == "balance", "the tunnel deck's default excavation", "balance", s["excavation"])
     final = thermo_blocks(text)[-1]
     face = final["tbm"][-1]
     target = 0.6 * s["lambda"]
     check(abs(face - target) <= 1e-12, "final face position [m]", f"{target:.9g} exactly", f"{face:.12g}")
-    rows = history(out)
-    bad = [r for r in rows if r["accounted"] != r["initial"]]
-    check(not bad, "rows where present + removed != initial (of %d)" % len(rows), 0, len(bad))
+    rows = bookkeeping(out, "balance")
     amax = math.pi * (0.009 / 2) ** 2
+    fills = [float(l.split()[-4]) for l in text.splitlines() if "balance mode holds the chamber's fill" in l]
+    check(len(fills) == 1, "lines reporting the chamber's fill", 1, len(fills))
+    worst = max(abs(r["chamber_area"] - fills[0]) for r in rows)
+    check(worst <= amax, f"largest |chamber area - fill {fills[0]:.4g}| after a removal [m2]",
+          f"<= one 9 mm disc {amax:.3g}", f"{worst:.3g}")
     worst = max(abs(r["removed_area"] - r["target_area"]) for r in rows)
     check(worst <= amax, "largest |removed - imported| area over the drive [m2]", f"<= one 9 mm disc {amax:.3g}",
           f"{worst:.3g}")
-    travel = rows[-1]["face_proto"] * s["lambda"] - s["embed"]
-    d_travel = rows[-1]["target_area"] / s["diameter"]
-    check(abs(d_travel - travel) < 1e-9, "imported area / D against distance travelled [m]",
-          f"{travel:.9g}", f"{d_travel:.9g}")
     removed = rows[-1]["initial"] - rows[-1]["particles"]
     check(removed > 0 and rows[-1]["removed_area"] > 0, "particles excavated", "> 0", removed)
+    check_excavation_ratio(rows, s)
     p = epb_post.read_dump(out / "field_0.6.dump")
     r_t = s["diameter"] / 2
     inside = (p["x"] < face - s["chamber"]) & (abs(p["z"] - s["axis_z"]) < r_t)
@@ -90,6 +98,39 @@ def invariants():
     check(outside == 0, "conditioned particles outside bulkhead..cap tip", 0, outside)
     vtk_matches_dump(out, "0.6")
     pvd_lists_milestones(out, CASE["milestones"])
+    # the prescribed rates: gross (speed x D) and solid ((1 - n) speed x D)
+    for mode, per_metre, ratio_range in (("rate", s["diameter"], (1.1, 10.0)),
+                                         ("solid", (1 - s["porosity"]) * s["diameter"], (0.0, 1.1))):
+        out, _ = drive(excavation=mode)
+        rows = bookkeeping(out, mode)
+        worst = max(abs(r["removed_area"] - r["target_area"]) for r in rows)
+        check(worst <= amax, f"largest |removed - target| area, mode {mode} [m2]", f"<= one 9 mm disc {amax:.3g}",
+              f"{worst:.3g}")
+        travel = rows[-1]["face_proto"] * s["lambda"] - s["embed"]
+        d_travel = rows[-1]["target_area"] / per_metre
+        check(abs(d_travel - travel) < 1e-9, f"target area / its area per metre against distance travelled [m], "
+              f"mode {mode}", f"{travel:.9g}", f"{d_travel:.9g}")
+        ratio = check_excavation_ratio(rows, s)
+        lo, hi = ratio_range
+        check(lo < ratio < hi, f"excavation ratio at the end, mode {mode}", f"in ({lo:g}, {hi:g})", f"{ratio:.4g}")
+
+
+def bookkeeping(out, what):
+    rows = history(out)
+    bad = [r for r in rows if r["accounted"] != r["initial"]]
+    check(not bad, f"rows where present + removed != initial (of {len(rows)}), {what}", 0, len(bad))
+    return rows
+
+
+def check_excavation_ratio(rows, s):
+    """history.csv's excavation ratio is the removed area over the solid
+    area the face swept, (1 - n) D x travel, n the deck's porosity."""
+    last = rows[-1]
+    travel = last["face_proto"] * s["lambda"] - s["embed"]
+    want = last["removed_area"] / ((1 - s["porosity"]) * s["diameter"] * travel)
+    check(abs(last["excavation_ratio"] - want) <= 1e-6 * want, "excavation ratio in history.csv at the end",
+          f"removed / ((1 - n) D travel) = {want:.9g}", f"{last['excavation_ratio']:.9g}")
+    return last["excavation_ratio"]
 
 
 def pvd_lists_milestones(out, milestones):
@@ -114,6 +155,8 @@ def compare(a, b, what, tol):
     first = next((x["face_proto"] for x, y in zip(ra, rb) if x["chamber_pressure"] != y["chamber_pressure"]), None)
     check(first is None, f"first face position [m] whose chamber pressure differs ({what})", "none",
           first)
+    first = next((x["face_proto"] for x, y in zip(ra, rb) if x["chamber_area"] != y["chamber_area"]), None)
+    check(first is None, f"first face position [m] whose chamber area differs ({what})", "none", first)
     worst = max(abs(x[k] - y[k]) for x, y in zip(ra, rb) for k in ("ax", "az", "bx", "bz", "cx", "cz"))
     check(worst <= tol, f"largest difference of the A/B/C displacement histories [m] ({what})", f"<= {tol:g}",
           f"{worst:.3g}")
@@ -146,7 +189,7 @@ def pressure():
     soil back (remove less than rate mode); asked for a thousandth of it, it
     must remove more than that, and the chamber's mean pressure (over the
     second half of the drive) must be lower; bookkeeping stays exact."""
-    rate_run, _ = drive()
+    rate_run, _ = drive(excavation="rate")
     s = epb_post.read_scene(rate_run)
     r = [x for x in history(rate_run) if x["face_proto"] > 0.45]
     p_face = sum(x["face_force"] for x in r) / len(r) / s["diameter"]  # per metre of slab (thickness 1)
@@ -299,7 +342,12 @@ def refusals():
              ({"obs_x": 100}, "deck tunnel: 'point_A(obs_x=100,obs_a_depth=0.1)_particles_in_circle' must be >= 1, "
               "got '0'", None),
              ({"depth_ratio": 10}, "deck tunnel: shell step 'meshes/make_meshes.py machine' failed: it made no ",
-              "puts the invert below the base")]
+              "puts the invert below the base"),
+             ({"excavation": "bogus"}, "deck tunnel: 'excavation' must be balance|solid|rate|pressure, got 'bogus'",
+              None),
+             ({"removal_factor": 0.8}, "deck tunnel: 'removal_factor' must be >= 1, got '0.8': it scales a "
+              "prescribed rate; excavation balance deletes", None),
+             ({"obs_r": 0.2}, "deck tunnel: 'point_A_circle_top_z(obs_a_depth=0.1,obs_r=0.2)' must be < ", None)]
     for extra, want, before in cases:
         out = workdir("tunnel_refused")
         rc, text = run(DECKS / "tunnel/in.tunnel", dict(CASE, out=out, **extra), np=NP, cwd=out, timeout=120,
@@ -328,7 +376,7 @@ def old_restart_refused():
     data = bytearray((first / "tunnel_end.restart").read_bytes())
     at = data.find(b"chamber_delete\0") + len(b"chamber_delete\0") + 4
     version = np.frombuffer(bytes(data[at:at + 8]), dtype=np.float64)[0]
-    check(version == -2.0, "chamber_delete's restart record version in the file", -2.0, version)
+    check(version == -3.0, "chamber_delete's restart record version in the file", -3.0, version)
     data[at:at + 8] = np.float64(0.001).tobytes()  # what a version-1 record starts with: the target area
     (first / "old.restart").write_bytes(bytes(data))
     out = workdir("tunnel_old_restart")
