@@ -45,14 +45,20 @@ def load(path):
     scene = study["scene"] if study["scene"] != "not recorded" else f"D {study['D_over_d50']} d50"
     return {"dir": d, "scene": scene, "seed": study["seed"], "D_over_d50": float(study["D_over_d50"]),
             "particles": int(study["particles"]), "slot_d50": study["slot_d50"], "milestone": study["milestone"],
-            "variables": study["variables"], "cases": study["cases"], "conclusions": epb_post.read_rows(d / "conclusions.csv"),
+            "variables": study["variables"], "cases": study["cases"],
+            # reports written before the excavation modes and the readings
+            # at the paper's instants were recorded: rate, the readings of then
+            "excavation": study.get("excavation", "rate"),
+            "readings": (f"advances {study['advances']}, converged {study['converged']}" if "advances" in study
+                         else "the readings before commit a61a346"),
+            "conclusions": epb_post.read_rows(d / "conclusions.csv"),
             "values": epb_post.read_rows(d / "conclusion_values.csv")}
 
 
 def check_one_study(reports):
-    """Refuse a mix that is not one study: other milestones or deck variables,
-    or one ground counted twice in a scene."""
-    for key in ("milestone", "variables", "cases"):
+    """Refuse a mix that is not one study: other milestones, deck variables,
+    excavation modes or readings, or one ground counted twice in a scene."""
+    for key in ("milestone", "variables", "cases", "excavation", "readings"):
         seen = {r[key] for r in reports}
         if len(seen) > 1:
             sys.exit(f"resolution_report.py: the reports differ in {key} ("
@@ -189,7 +195,8 @@ def main(argv=None):
                         for cid, cl in classes.items()])
     figures = plot_groups(scenes, texts, a.out)
     md = ["# The study across realizations and resolution", "",
-          f"Milestone {reports[0]['milestone']} m; deck variables beside the defaults: {reports[0]['variables']}.  "
+          f"Milestone {reports[0]['milestone']} m; excavation {reports[0]['excavation']}; readings: "
+          f"{reports[0]['readings']}; deck variables beside the defaults: {reports[0]['variables']}.  "
           "Written by `post/resolution_report.py` from the reports of `post/study_report.py`:", ""]
     md += ["| scene | D / d50 | slot [d50] | particles | realizations (ground seeds) |", "|---|---|---|---|---|"]
     md += [f"| {n} | {s['D_over_d50']:g} | {s['slot_d50']} | {', '.join(map(str, s['particles']))} | "

@@ -7,7 +7,15 @@ precision and the scene, seed and particle count, which
 post/resolution_report.py gathers across realizations and scenes) and the figures (tunnel_results.py, plus the averaged pure
 rotation rate, doc/rotation_rate.md).
 
-  study_report.py STUDY_DIR [--out DIR] [--milestone 1.4] [--title TEXT]
+  study_report.py STUDY_DIR [--out DIR] [--milestone 1.4] [--advances 0.9,1.4,1.9]
+                  [--converged 3.4] [--title TEXT]
+
+Each rule reads the paper's sentence at the paper's instant (printed beside
+it in the report): the fields at --milestone (Figs. 4a, 7, 9, 10), the
+advance series at --advances (Figs. 4b-d), the A and B histories once they
+have converged, with the face at --converged (Figs. 5, 6a, 8a: the drive to
+3.4 m), and C's history up to the face's arrival (Figs. 6b, 8b).  The
+defaults are the paper's; a shorter study names its own instants.
 
 STUDY_DIR holds one folder per case, tunnel_mu<friction> (decks/tunnel);
 optionally ground/ (decks/ground) and calibration/shear_mu*, slump_mu*.
@@ -28,6 +36,39 @@ import tunnel_results  # noqa: E402
 
 FRICTIONS = (0.5, 0.3, 0.1, 0.0)
 BY_ADVANCE = {"S4": 0.3, "S5": 0.1, "S6": 0.0}  # rows whose values are by milestone, for one friction
+TIE_M = 1e-9  # [m] two positions closer than this are one (bin centres differ by round-off)
+
+# The sentence of the paper each rule reads (sections 3 and 4).
+PAPER = {
+    "S1": "more conditioned the soils in the conditioning zone are, more surface settlement occurs (4, Fig. 4a)",
+    "S2": "the deformation of soils above the cutterhead goes from upheaval to subsidence with the increase of "
+          "soil conditioning (4); in the case without soil conditioning the surface settlement above the "
+          "cutterhead is slight (3.1)",
+    "S3": "the distance between the biggest surface settlement and the final cutter face is decreasing with the "
+          "increase of soil conditioning (4)",
+    "S4": "for soils a little conditioned (mu = 0.3), the tunnel advance changes the subsidence slightly, but "
+          "increases the upheaval significantly (3.1, Fig. 4b)",
+    "S5": "more conditioned soils (mu = 0.1) can erase the upheaval during tunnel advancing and change the maximum "
+          "subsidence slightly (3.1, Fig. 4c)",
+    "S6": "for soils very conditioned (mu = 0), the surface settlement deepens and moves forwards with the "
+          "cutterhead advance (3.1, Fig. 4d)",
+    "V1": "from upheaval with mu = 0.5 to subsidence with mu = 0 ... the vertical displacement develops rapidly "
+          "before the cutterhead arrives at A, and then changes slowly to converge with the tunnel advance "
+          "(3.2, Fig. 5)",
+    "V2": "the evolution of vertical displacement at point B is similar to that at point A, but with more "
+          "upheaval (3.2, Fig. 6a)",
+    "V3": "for the following advance towards point C, a large subsidence occurs rapidly in all cases (3.2, Fig. 6b)",
+    "H1": "from positive with mu = 0.5 to negative with mu = 0. The horizontal displacement develops rapidly "
+          "before the cutterhead approaches B, and then becomes almost stable (3.3, Fig. 8a)",
+    "H2": "the biggest horizontal displacement occurs at the center point of cutter face (4, Fig. 9)",
+    "H3": "the influence area due to the tunneling on the horizontal displacement of soils becomes smaller with "
+          "the increase of soil conditioning (4, Fig. 9)",
+    "F1": "the contact forces above and in front of the cutter face of the tunnel generally decrease with "
+          "increasing soil conditioning (3.4, Fig. 10)",
+    "A1": "the average amplitude of the surface settlement above the cutterhead is about half of maximum "
+          "settlement ... corresponds to DEM modeling in this study with the mu value between 0.1 and 0.3 (3.1)",
+    "V4": "the settlement of soils under the cutterhead decreases with the increase of soil conditioning (4, Fig. 7)",
+}
 # each dump parsed once: the report's measures and tunnel_results' figures share these
 read_field = functools.lru_cache(maxsize=None)(epb_post.read_dump)
 read_contacts = functools.lru_cache(maxsize=None)(epb_post.read_contacts)
@@ -60,7 +101,30 @@ def recorded_variables(runs):
 
 
 STUDY_COLUMNS = ["scene", "seed", "lambda", "particles", "D_over_d50", "slot_d50", "milestone", "cases",
-                 "variables", "measured", "held"]
+                 "variables", "measured", "held", "excavation", "advances", "converged"]
+CASE_COLUMNS = ["friction", "milestone", "excavation_ratio", "volume_loss_percent", "largest_settlement_mm"]
+
+
+def excavation_of(at):
+    """The cases' excavation mode (scene.csv); cases of other modes are not
+    one study.  A scene.csv without it predates the modes: rate."""
+    modes = {str(c.sc.get("excavation", "rate")) for c in at.values()}
+    if len(modes) > 1:
+        sys.exit(f"study_report.py: the cases ran with different excavation modes ({', '.join(sorted(modes))}): "
+                 "report them apart")
+    return modes.pop()
+
+
+def case_table(by_ms):
+    """Per case and milestone: the excavation ratio (solid removed over the
+    solid the face swept), the volume loss and the largest settlement."""
+    out = []
+    for f, cases_ in by_ms.items():
+        for m, c in sorted(cases_.items()):
+            if c.ok():
+                out.append((f"{f:g}", f"{m:g}", f"{c.excavation_ratio():.4g}", f"{c.volume_loss():.4g}",
+                            f"{c.s_max():.4g}"))
+    return out
 
 
 def ground_made(study):
@@ -116,6 +180,9 @@ def pure_rotation_rate(p, c):
         return np.where(count > 0, rate / np.maximum(count, 1), np.nan)
 
 
+LAUNCH_D = 2.0  # diameters past the launch where the settlement window starts
+
+
 class Case:
     """What the report needs of one run at one milestone, prototype units."""
 
@@ -133,9 +200,10 @@ class Case:
         return self.p is not None
 
     def _window(self):
-        """x/d from half a diameter past where the machine started (the start
-        and the container's left wall disturb the ground there) to 3 D ahead."""
-        lo = (self.sc["embed"] + 0.5 * self.D - self.face) / self.D
+        """x/d from two diameters past where the machine started (the
+        launch, the machine placed in the ground, and the container's left
+        wall disturb the ground there: that is not tunnelling) to 3 D ahead."""
+        lo = (self.sc["embed"] + LAUNCH_D * self.D - self.face) / self.D
         return (self.xd >= lo) & (self.xd <= 3.0)
 
     def s_max(self):
@@ -172,23 +240,68 @@ class Case:
         milestone (or at `face`, prototype m; NaN if the history ends before)."""
         if face is None:  # the milestone: the last history row may lie just short of it
             face = self.ms
-        elif face > self.hist["face_proto"].max() + 1e-9:
+        elif not self.reaches(face):
             return float("nan")
         return float(np.interp(face, self.hist["face_proto"], self.hist[key]) * 1e3 / self.lam)
 
-    def lowest_before(self, key, count_key, lo, hi):
-        """Lowest displacement of an observation point [mm] over the history
-        rows with the face in [lo, hi] (prototype m) while its particle count
-        is still the initial one; NaN if there are none."""
+    def history_of(self, key, lo, hi, count_key=None):
+        """An observation point's displacement [mm] over the history rows with
+        the face in [lo, hi] (prototype m), while its particle count is the
+        initial one if count_key is given; empty if there are none."""
         h = self.hist
-        sel = (h["face_proto"] >= lo) & (h["face_proto"] <= hi) & (h[count_key] == h[count_key][0])
-        return float(h[key][sel].min() * 1e3 / self.lam) if sel.any() else float("nan")
+        sel = (h["face_proto"] >= lo) & (h["face_proto"] <= hi)
+        if count_key:
+            sel &= h[count_key] == h[count_key][0]
+        return h[key][sel] * 1e3 / self.lam
+
+    def reaches(self, face):
+        """Whether the drive reached the face position [prototype m]: its
+        history, or a milestone there (the last history row may lie up to
+        one row's advance short of the final milestone, and is read there)."""
+        at_milestone = any(m >= face - 1e-6 for m, _ in tunnel_results.milestones(self.run))
+        return at_milestone or self.hist["face_proto"].max() >= face - 1e-9
+
+    def change(self, key, lo, hi):
+        """|displacement at face hi - at face lo| of an observation point [mm]."""
+        return abs(self.point(key, hi) - self.point(key, lo))
+
+    def obs_x(self):
+        return self.sc["obs_x"] / self.lam
+
+    def d_proto(self):
+        return self.D / self.lam
+
+    def volume_loss(self):
+        """Surface settlement trough area (settlement integrated along x over
+        the ground, heave negative) over D x the advance, in per cent: the
+        share of the excavated face area the ground surface lost."""
+        x = self.xd * self.D / self.lam
+        advance = self.ms - self.sc["embed"] / self.lam
+        area = float(np.trapz(self.s * 1e-3, x))
+        return 100.0 * area / (self.D / self.lam * advance) if advance > 0 else float("nan")
+
+    def excavation_ratio(self):
+        """history.csv's excavation ratio when the face was at the milestone."""
+        if "excavation_ratio" not in self.hist:
+            return float("nan")
+        return float(np.interp(self.ms, self.hist["face_proto"], self.hist["excavation_ratio"]))
+
+    def touching_machine(self):
+        """Particles in the chamber or the tunnel, or touching the machine: the
+        cutterhead (x = face), the shield and the lining (|z - axis| = D/2
+        behind it), within a tenth of d50 (the dump's print precision)."""
+        p, zc = self.p, self.sc["axis_z"]
+        reach = p["radius"] + 0.1 * self.sc["d50"]
+        return (p["x"] <= self.face + reach) & (np.abs(p["z"] - zc) <= self.D / 2 + reach)
 
     def max_ux_location(self):
         """(x - face)/D and (z - axis)/D of the largest horizontal displacement
-        among the particles within 2 D of the face and the axis."""
+        among the soil discs within 2 D of the face and the axis, outside the
+        chamber and not touching the machine (discs pushed by the cutterhead
+        or riding the shield move with it)."""
         p, zc = self.p, self.sc["axis_z"]
         sel = (np.abs(p["x"] - self.face) < 2 * self.D) & (np.abs(p["z"] - zc) < 2 * self.D)
+        sel &= ~self.touching_machine()
         k = np.flatnonzero(sel)[int(np.argmax(p["v_ux"][sel]))]
         return float((p["x"][k] - self.face) / self.D), float((p["z"][k] - zc) / self.D)
 
@@ -232,18 +345,23 @@ class Case:
         return (float(np.mean(np.abs(apr[sel]))) if sel.any() else float("nan")), apr
 
 
-def monotone(values, increasing):
-    """True when values (ordered from friction 0.5 to 0) change one way, ties allowed."""
+def monotone(values, increasing, tie=0.0):
+    """True when values (ordered from friction 0.5 to 0) change one way, ties
+    (differences within tie) allowed."""
     d = np.diff(values)
-    return bool(np.all(d >= 0) if increasing else np.all(d <= 0))
+    return bool(np.all(d >= -tie) if increasing else np.all(d <= tie))
 
 
 def fmt(v, digits=3):
     return "n/a" if v is None or (isinstance(v, float) and not np.isfinite(v)) else f"{v:.{digits}g}"
 
 
-def conclusions(at, by_ms):
-    """Rows: (id, conclusion, quantity, {friction: value}, verdict, note)."""
+def conclusions(at, by_ms, advances=(0.9, 1.4, 1.9), converged=3.4):
+    """Rows: (id, conclusion, quantity, {friction: value}, verdict, note).
+    at: {friction: Case at the report's milestone}; by_ms: {friction:
+    {milestone: Case}}; advances: the milestones of Figs. 4b-d; converged:
+    the face position [prototype m] at which the A and B histories are read
+    as converged."""
     rows = []
     fr = [f for f in FRICTIONS if f in at and at[f].ok()]
 
@@ -257,11 +375,12 @@ def conclusions(at, by_ms):
             return False
         return True
 
+    window = f"window from {LAUNCH_D:g} D past the launch (the launch disturbance is not tunnelling) to 3 D ahead"
     t, q = "More conditioning, more surface settlement", "largest surface settlement [mm]"
     if len(fr) >= 2:
         v = {f: at[f].s_max() for f in fr}
         row("S1", t, q, v, "holds" if monotone([v[f] for f in fr], True) else "does not hold",
-            "monotone increase from friction 0.5 to 0 asked")
+            f"monotone increase from friction 0.5 to 0 asked; {window}")
     else:
         row("S1", t, q, {}, "not measured", "fewer than two cases")
     t, q = "Upheaval above the cutterhead for 0.5 turns to subsidence for 0", "surface displacement over |x/d| <= 0.5, + up [mm]"
@@ -273,77 +392,112 @@ def conclusions(at, by_ms):
         v = {f: at[f].x_of_s_max() for f in fr}
         dist = [abs(v[f]) for f in fr]
         edge = [f for f in fr if at[f].x_of_s_max() <= at[f].xd[at[f]._window()].min() + 1e-9]
-        note = "|x/d| must fall from 0.5 to 0"
+        note = f"|x/d| must fall from 0.5 to 0, ties within {TIE_M:g} m; {window}"
         if edge:
-            note += ("; the largest settlement lies at the window's start (half a D past where the machine "
-                     f"started) for friction {', '.join(f'{f:g}' for f in edge)}")
-        row("S3", t, q, v, "holds" if monotone(dist, False) else "does not hold", note)
-    # advance effects: milestones 0.9, 1.4, 1.9
-    for cid, f, text, quantity, test in (
-            ("S4", 0.3, "At friction 0.3 the advance adds upheaval", "largest heave near the face [mm] by advance",
-             lambda vals: vals[-1] > vals[0]),
-            ("S5", 0.1, "At friction 0.1 the advance erases the upheaval", "largest heave near the face [mm] by advance",
-             lambda vals: vals[-1] <= vals[0] and vals[-1] < 0.5),
+            note += f"; the largest settlement lies at the window's start for friction {', '.join(f'{f:g}' for f in edge)}"
+        tie = TIE_M / at[fr[0]].D
+        row("S3", t, q, v, "holds" if monotone(dist, False, tie) else "does not hold", note)
+    # advance effects: the milestones of Figs. 4b-d
+    for cid, f, text, quantity in (
+            ("S4", 0.3, "At friction 0.3 the advance adds upheaval", "largest heave near the face [mm] by advance"),
+            ("S5", 0.1, "At friction 0.1 the advance erases the upheaval", "largest heave near the face [mm] by advance"),
             ("S6", 0.0, "At friction 0 the settlement deepens and moves forward with the face",
-             "largest settlement [mm] by advance (its x in the note)",
-             None)):
-        series = [(m, c) for m, c in sorted(by_ms.get(f, {}).items()) if c.ok()]
-        if len(series) < 2:
-            row(cid, text, quantity, {}, "not measured", f"needs friction {f:g} at two or more milestones")
+             "largest settlement [mm] by advance (its x in the note)")):
+        have = {m: c for m, c in by_ms.get(f, {}).items() if c.ok()}
+        series = [(m, have[m]) for m in sorted(have) if any(abs(m - a) < 1e-6 for a in advances)]
+        if len(series) < len(advances):
+            row(cid, text, quantity, {}, "not measured",
+                f"needs friction {f:g} at the advances {', '.join(f'{a:g}' for a in advances)} m")
             continue
         if cid == "S6":
             smax = [c.s_max() for _, c in series]
             xs = [c.face / c.lam + c.x_of_s_max() * c.D / c.lam for _, c in series]
-            bin_proto = series[0][1].D / 4 / series[0][1].lam  # one settlement bin
-            holds = smax[-1] > smax[0] and xs[-1] > xs[0] + bin_proto
+            moved, asked = xs[-1] - xs[0], 0.5 * (series[-1][0] - series[0][0])
+            holds = smax[-1] > smax[0] and moved >= asked
             vals = dict(zip((m for m, _ in series), smax))
-            where = "; its x: " + ", ".join(f"{m:g} m: {x:.3g} m" for (m, _), x in zip(series, xs))
+            where = (f"; its x: " + ", ".join(f"{m:g} m: {x:.3g} m" for (m, _), x in zip(series, xs))
+                     + f"; deeper and at least half the face's advance forward ({asked:.3g} m) asked")
         else:
             up = [c.max_upheaval() for _, c in series]
-            holds = test(up)
-            vals, where = dict(zip((m for m, _ in series), up)), ""
+            holds = up[-1] > up[0] if cid == "S4" else (up[-1] <= up[0] and up[-1] < 0.5)
+            vals, where = dict(zip((m for m, _ in series), up)), (
+                "; more at the last than at the first asked" if cid == "S4"
+                else "; at the last no more than at the first and below 0.5 mm asked")
         row(cid, text, quantity, vals, "holds" if holds else "does not hold",
-            f"friction {f:g}, values by advance [m]" + ("; moving forward means by more than one D/4 bin"
-                                                        if cid == "S6" else "") + where)
-    # points A, B, C
-    t, q = "Point A goes from upheaval (0.5) to subsidence (0)", "vertical displacement of A [mm], + up"
-    if need((0.5, 0.0), "V1", t, q):
-        v = {f: at[f].point("az") for f in fr}
-        row("V1", t, q, v, "holds" if v[0.5] > 0 > v[0.0] else "does not hold", "when the face is at the milestone")
-    t, q = "Point B behaves like A, with more upheaval", "vertical displacement of B [mm] (A in note)"
+            f"friction {f:g}, values by advance [m]" + where)
+
+    # points A, B: their histories once converged (Figs. 5, 6a, 8a)
+    def converged_sign(cid, t, q, key):
+        if not need((0.5, 0.0), cid, t, q):
+            return
+        short = [f for f in fr if not at[f].reaches(converged)]
+        c5 = at[0.5]
+        lo = c5.obs_x() + 2 * c5.d_proto()
+        if converged < lo - 1e-9:
+            row(cid, t, q, {}, "not measured", f"--converged {converged:g} m is short of 2 D past the point ({lo:.3g} m)")
+            return
+        if short:
+            row(cid, t, q, {}, "not measured",
+                f"the drive ends before the face reaches {converged:g} m for friction {', '.join(f'{f:g}' for f in short)}")
+            return
+        v = {f: at[f].point(key, converged) for f in fr}
+        D, xo = c5.d_proto(), c5.obs_x()
+        late = {f: at[f].change(key, converged - D, converged) for f in fr}
+        early = {f: at[f].change(key, xo - D, xo) for f in fr}
+        settled = [f for f in fr if late[f] < early[f]]
+        ok = v[0.5] > 0 > v[0.0] and len(settled) == len(fr)
+        row(cid, t, q, v, "holds" if ok else "does not hold",
+            f"with the face at {converged:g} m; > 0 at 0.5 and < 0 at 0, and in every case the change over the "
+            f"last D of the drive smaller than over the D before the face reaches the point: "
+            + ", ".join(f"{f:g}: {late[f]:.3g} vs {early[f]:.3g} mm" for f in fr))
+
+    converged_sign("V1", "Point A goes from upheaval (0.5) to subsidence (0), and converges",
+                   "vertical displacement of A once converged [mm], + up", "az")
+    t, q = "Point B behaves like A, with more upheaval", "lowest B - A at friction 0.5 after the face passes them [mm]"
     if need((0.5,), "V2", t, q):
-        v = {f: at[f].point("bz") for f in fr}
-        a5 = at[0.5].point("az")
-        row("V2", t, q, v, "holds" if v[0.5] > a5 else "does not hold", f"A at friction 0.5: {a5:.3g} mm")
-    t, q = "Point C (axis) subsides strongly within one diameter of the face", "vertical displacement of C [mm]"
-    c0 = at.get(0.0)
-    if c0 is not None and c0.ok():
-        # from the history (Fig. 6), whatever the report's milestone: C's
-        # lowest displacement while the face is within one diameter short of
-        # it and none of its particles has been excavated yet (the cutterhead
-        # then eats C's measurement circle, on the axis)
-        lo, hi = (c0.sc["obs_x"] - c0.D) / c0.lam, c0.sc["obs_x"] / c0.lam
-        v = {f: at[f].lowest_before("cz", "c_count", lo, hi) for f in fr}
-        if not np.isfinite(v[0.0]):
-            reach = c0.hist["face_proto"].max()
-            row("V3", t, q, {}, "not measured", f"the drive ends at face {reach:.2f} m; C - 1 D is at {lo:.2f} m")
+        c5 = at[0.5]
+        xo = c5.obs_x()
+        if not c5.reaches(converged):
+            row("V2", t, q, {}, "not measured", f"the drive at friction 0.5 ends before {converged:g} m")
         else:
-            row("V3", t, q, v, "holds" if v[0.0] < 0 else "does not hold",
-                f"lowest while the face is at {lo:.2f}-{hi:.2f} m (one D short of C) and C is whole (history)")
-    else:
-        row("V3", t, q, {}, "not measured", "friction 0 not run")
-    t, q = "Horizontal displacement at B is positive for 0.5 and negative for 0", "horizontal displacement of B [mm]"
-    if need((0.5, 0.0), "H1", t, q):
-        v = {f: at[f].point("bx") for f in fr}
-        row("H1", t, q, v, "holds" if v[0.5] > 0 > v[0.0] else "does not hold")
+            diff = c5.history_of("bz", xo, converged) - c5.history_of("az", xo, converged)
+            v = {0.5: float(diff.min())}
+            row("V2", t, q, v, "holds" if diff.size and diff.min() > 0 else "does not hold",
+                f"B above A at every history row with the face from {xo:g} to {converged:g} m asked")
+    t, q = "Point C (axis) subsides rapidly over the last D before the face, in all cases", \
+        "C's fall over the last D before the face reaches it [mm] (the largest |C| before in the note)"
+    if need(FRICTIONS, "V3", t, q):
+        c0 = at[0.0]
+        D, xo = c0.d_proto(), c0.obs_x()
+        # the cutterhead touches C's discs once it is within a disc radius of
+        # the circle: C measures soil the machine has not touched
+        hi = xo - (c0.sc["obs_r"] + c0.p["radius"].max()) / c0.lam
+        short = [f for f in fr if not at[f].reaches(hi)]
+        if short:
+            row("V3", t, q, {}, "not measured",
+                f"the drive ends before the face reaches {hi:.3g} m for friction {', '.join(f'{f:g}' for f in short)}")
+        else:
+            fall, before = {}, {}
+            for f in fr:
+                start = at[f].point("cz", xo - D)
+                last = at[f].history_of("cz", xo - D, hi, "c_count")
+                earlier = at[f].history_of("cz", 0.0, xo - D)
+                fall[f] = float(start - last.min()) if last.size else float("nan")
+                before[f] = float(np.abs(earlier).max()) if earlier.size else 0.0
+            ok = all(np.isfinite(fall[f]) and fall[f] > before[f] for f in fr)
+            row("V3", t, q, fall, "holds" if ok else "does not hold",
+                f"face {xo - D:.3g}-{hi:.3g} m (to where the cutterhead reaches C's discs, C whole); the fall larger "
+                "than the largest |C| before, in every case: " + ", ".join(f"{f:g}: {before[f]:.3g} mm" for f in fr))
+    converged_sign("H1", "Horizontal displacement at B is positive for 0.5 and negative for 0, and becomes stable",
+                   "horizontal displacement of B once converged [mm]", "bx")
     t, q = "The largest horizontal displacement is at the centre of the cutter face", "(z - axis)/D of the largest u_x"
     if fr:
         loc = {f: at[f].max_ux_location() for f in fr}
         v = {f: loc[f][1] for f in fr}
         ok = all(abs(loc[f][1]) <= 0.25 and abs(loc[f][0]) <= 0.5 for f in fr)
         row("H2", t, q, v, "holds" if ok else "does not hold",
-            "within D/4 of the axis and D/2 of the face asked; (x-face)/D: "
-            + ", ".join(f"{f:g}: {loc[f][0]:.2f}" for f in fr))
+            "soil discs outside the chamber and not touching the machine; within D/4 of the axis and D/2 of the "
+            "face asked; (x-face)/D: " + ", ".join(f"{f:g}: {loc[f][0]:.2f}" for f in fr))
     t, q = "The horizontal influence area shrinks with conditioning", "area ahead of the face with u_x > 1 mm [D^2]"
     if len(fr) >= 2:
         v = {f: at[f].ux_influence_area() for f in fr}
@@ -353,17 +507,17 @@ def conclusions(at, by_ms):
         v = {f: at[f].contact_force_ahead_above() for f in fr}
         vals = [v[f] for f in fr]
         row("F1", t, q, v, "holds" if np.all(np.isfinite(vals)) and monotone(vals, False) else "does not hold")
-    t, q = "Settlement above the face is about half the largest (Attewell and Woodman) for friction 0.1-0.3", \
+    t, q = "Settlement above the face is about half the largest (Attewell and Woodman) between friction 0.3 and 0.1", \
         "settlement at x/d = 0 / largest settlement"
     if need((0.3, 0.1), "A1", t, q):
         v = {f: (at[f].s_at(0.0) / at[f].s_max() if at[f].s_max() > 0 else float("nan")) for f in fr}
-        ok = all(0.3 <= v[f] <= 0.7 for f in (0.3, 0.1))
         none = [f"{f:g}" for f in fr if not at[f].s_max() > 0]
         # the rule reads friction 0.3 and 0.1: where either has no settlement
         # the ratio is undefined, and no verdict can be drawn from it
         undefined = [f"{f:g}" for f in (0.3, 0.1) if not at[f].s_max() > 0]
+        ok = (v[0.3] - 0.5) * (v[0.1] - 0.5) <= 0
         verdict = "not measured" if undefined else ("holds" if ok else "does not hold")
-        row("A1", t, q, v, verdict, "0.3..0.7 asked for friction 0.3 and 0.1"
+        row("A1", t, q, v, verdict, "the ratios of friction 0.3 and 0.1 on either side of 0.5 asked"
             + (f"; n/a where nothing settles (friction {', '.join(none)})" if none else "")
             + (f"; undefined for friction {', '.join(undefined)}, so not judged" if undefined else ""))
     t, q = "Soil under the cutterhead settles less with conditioning", \
@@ -408,9 +562,17 @@ def main(argv=None):
     ap.add_argument("study", type=pathlib.Path)
     ap.add_argument("--out", type=pathlib.Path, default=None, help="default STUDY/report")
     ap.add_argument("--milestone", type=float, default=1.4, help="prototype face position of Fig. 4a, 7, 9, 10")
+    ap.add_argument("--advances", default="0.9,1.4,1.9",
+                    help="prototype face positions of Figs. 4b-d (S4-S6), comma-separated")
+    ap.add_argument("--converged", type=float, default=3.4,
+                    help="prototype face position at which the A and B histories are read as converged (V1, V2, H1)")
     ap.add_argument("--title", default="")
     ap.add_argument("--wall-times", default="", help="text for the report's wall-time line")
     a = ap.parse_args(argv)
+    try:
+        advances = tuple(float(x) for x in a.advances.split(","))
+    except ValueError:
+        sys.exit(f"study_report.py: --advances {a.advances!r} is not a comma-separated list of numbers")
     out = (a.out or a.study / "report").resolve()
     out.mkdir(parents=True, exist_ok=True)
     runs = cases(a.study)
@@ -427,10 +589,12 @@ def main(argv=None):
     tunnel_results.main([str(r) for r in runs.values()] + ["--out", str(out), "--milestone", f"{a.milestone:g}"],
                         read_field=read_field, read_contacts=read_contacts)
     apr = rotation_plot(at, out, plt)
-    rows = conclusions(at, by_ms)
-    epb_post.write_csv(out / "conclusions.csv", ["id", "conclusion", "quantity", "values", "verdict", "note"],
+    rows = conclusions(at, by_ms, advances, a.converged)
+    epb_post.write_csv(out / "conclusions.csv", ["id", "conclusion", "quantity", "values", "verdict", "note", "paper"],
                        [(i, t, q, "; ".join(f"{k:g}: {fmt(v) if not isinstance(v, str) else v}" for k, v in vals.items()),
-                         verdict, note) for i, t, q, vals, verdict, note in rows])
+                         verdict, note, PAPER[i]) for i, t, q, vals, verdict, note in rows])
+    case_rows = case_table(by_ms)
+    epb_post.write_csv(out / "cases.csv", CASE_COLUMNS, case_rows)
     # full precision, one value a row, for the reports across realizations
     # and scenes (post/resolution_report.py)
     epb_post.write_csv(out / "conclusion_values.csv", ["id", "key_kind", "key", "value", "verdict"],
@@ -444,7 +608,8 @@ def main(argv=None):
     epb_post.write_csv(out / "study.csv", STUDY_COLUMNS,
                        [(made["scene"], made["seed"], f"{sc['lambda']:g}", int(sc["particles"]),
                          f"{sc['diameter'] / sc['d50']:.2f}", slot_d50(sc), f"{a.milestone:g}",
-                         " ".join(f"{f:g}" for f in runs), variables, measured, held)])
+                         " ".join(f"{f:g}" for f in runs), variables, measured, held, excavation_of(at),
+                         " ".join(f"{x:g}" for x in advances), f"{a.converged:g}")])
     md = [f"# {a.title or 'EPB soil-conditioning study'}", "",
           f"Cases (interparticle friction in the conditioning zone): {', '.join(f'{f:g}' for f in runs)}. "
           f"Scene: lambda {sc['lambda']:g} (N g on a 1/N model of the paper's 4 x 2 m ground), "
@@ -453,11 +618,22 @@ def main(argv=None):
           f"{made['seed']}.  Figures at advance {a.milestone:g} m unless noted.",
           "", f"{held} of {measured} measured conclusions hold at this scene size "
           f"({len(rows) - measured} not measurable from the runs present).", ""]
-    md += [f"Deck variables beside the defaults (every case): {variables}.", ""]
+    md += [f"Deck variables beside the defaults (every case): {variables}.  Excavation: {excavation_of(at)} "
+           f"(fix chamber_delete; doc/fix_chamber_delete.md).", ""]
+    md += ["Readings: the fields at advance " + f"{a.milestone:g} m; the advance series (S4-S6) at "
+           + ", ".join(f"{x:g}" for x in advances) + f" m; A and B once converged, with the face at {a.converged:g} m; "
+           "C up to the cutterhead's arrival.  Each rule is printed with the paper's sentence it reads.", ""]
+    md += ["| friction | advance [m] | excavation ratio | volume loss [%] | largest settlement [mm] |",
+           "|---|---|---|---|---|"]
+    md += [f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]} |" for r in case_rows]
+    md += ["", "Excavation ratio: the solid area removed over the solid area of the undisturbed ground the face "
+           "swept, (1 - n) D x advance.  Volume loss: the surface settlement trough (settlement integrated "
+           "along x, heave negative) over D x advance.", ""]
     if a.wall_times:
         md += [f"Wall times: {a.wall_times}", ""]
-    md += ["| id | conclusion (paper) | quantity | " + " | ".join(f"mu {f:g}" for f in FRICTIONS) + " | verdict | note |",
-           "|---|---|---|" + "---|" * len(FRICTIONS) + "---|---|"]
+    md += ["| id | conclusion | the paper's sentence | quantity | " + " | ".join(f"mu {f:g}" for f in FRICTIONS)
+           + " | verdict | rule and note |",
+           "|---|---|---|---|" + "---|" * len(FRICTIONS) + "---|---|"]
     for i, t, q, vals, verdict, note in rows:
         if vals and i in BY_ADVANCE:
             # values by advance, in the column of the friction they belong to
@@ -465,7 +641,7 @@ def main(argv=None):
                      for f in FRICTIONS]
         else:
             cells = [fmt(vals.get(f)) if f in vals else "" for f in FRICTIONS]
-        md.append(f"| {i} | {t} | {q} | " + " | ".join(cells) + f" | **{verdict}** | {note} |")
+        md.append(f"| {i} | {t} | \"{PAPER[i]}\" | {q} | " + " | ".join(cells) + f" | **{verdict}** | {note} |")
     md += ["", "Averaged pure rotation rate, mean magnitude within one diameter of the face centre (doc/rotation_rate.md): "
            + ", ".join(f"friction {f:g}: {fmt(v)} rad/s" for f, v in apr.items()), ""]
     figs = [("settlement_all.png", f"Surface settlement against x/d at advance {a.milestone:g} m (Fig. 4a)")]

@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """The study report on the tiny ground (fixture of test_ground.py), fast
-subset: four conditioning cases (0.5, 0.3, 0.1, 0) driven from 0.3 to 0.5 m
-with milestones 0.4 and 0.5, then post/study_report.py.  Checks that the
+subset: four conditioning cases (0.5, 0.3, 0.1, 0) driven from 0.3 to 1.2 m
+with the observation points at x = 0.6 m (one D ahead of the launch, so
+that their histories reach 2 D past them) and milestones 0.4, 0.5, 0.6 and
+1.2, then post/study_report.py reading the fields at 0.5 m, the advance
+series at 0.4-0.6 m and A and B converged at 1.2 m.  Checks that the
 report lists every conclusion, that each measured row carries a finite value
 for every case (or every milestone), that each verdict is one of holds /
 does not hold / not measured, a "not measured" row says why, and that the
@@ -25,6 +28,8 @@ import epb_post  # noqa: E402
 
 NP = main_np()
 GROUND = pathlib.Path(sys.argv[sys.argv.index("--ground") + 1]).resolve()
+OBS_X, MILESTONES = 0.6, [0.4, 0.5, 0.6, 1.2]
+READINGS = ["--milestone", "0.5", "--advances", "0.4,0.5,0.6", "--converged", "1.2"]
 EXPECTED_IDS = ["S1", "S2", "S3", "S4", "S5", "S6", "V1", "V2", "V3", "H1", "H2", "H3", "F1", "A1", "V4"]
 
 
@@ -35,9 +40,10 @@ def tiny_study(study, ground):
         out.mkdir()
         run(DECKS / "tunnel/in.tunnel",
             {"scene": "tiny", "ground": ground, "out": out, "mu_cond": mu, "speed": 0.4, "chamber_length": 0.25,
-             "milestones": [0.4, 0.5], "last_milestone": 0.5, "python": sys.executable, "progress": 100000},
+             "obs_x": OBS_X, "milestones": MILESTONES, "last_milestone": MILESTONES[-1], "python": sys.executable,
+             "progress": 100000},
             np=NP, cwd=out, timeout=900)
-    p = subprocess.run([sys.executable, str(POST / "study_report.py"), str(study), "--milestone", "0.5"],
+    p = subprocess.run([sys.executable, str(POST / "study_report.py"), str(study), *READINGS],
                        capture_output=True, text=True)
     check(p.returncode == 0, f"study_report.py exit status ({study.name})", 0, f"{p.returncode} {p.stderr[-300:]}")
     return study / "report"
@@ -59,16 +65,27 @@ def main():
                 bad.append(f"{r['id']}: not measured without a reason")
         else:
             cells = [c.split(":", 1)[1].strip() for c in r["values"].split(";") if ":" in c]
-            # S4-S6 compare two frictions; A1's rule reads friction 0.3 and 0.1
-            # (its ratio is undefined for a case where nothing settles)
-            want = 4 if r["id"] not in ("S4", "S5", "S6", "A1") else 2
+            # S4-S6 compare three advances of one friction; A1's rule reads
+            # friction 0.3 and 0.1 (its ratio is undefined for a case where
+            # nothing settles); V2 reads friction 0.5 alone
+            want = {"S4": 3, "S5": 3, "S6": 3, "A1": 2, "V2": 1}.get(r["id"], 4)
             numbers = [c.split()[0] for c in cells]
             finite = [n for n in numbers if _finite(n)]
             if len(finite) < want:
                 bad.append(f"{r['id']}: {len(finite)} finite values of {want} ({r['values']})")
     measured = sum(r["verdict"] != "not measured" for r in rows)
     check(not bad, f"rows filled from data ({measured} measured of {len(rows)})", "no defects", "; ".join(bad) or 0)
-    check(measured >= 12, "conclusions measurable on the tiny study", ">= 12", measured)
+    # every row but A1, whose ratio is undefined where friction 0.3 or 0.1 does not settle
+    check(measured >= len(EXPECTED_IDS) - 1, "conclusions measurable on the tiny study", f">= {len(EXPECTED_IDS) - 1}",
+          measured)
+    unquoted = [r["id"] for r in rows if len(r["paper"]) < 40]
+    check(not unquoted, "rows without the paper's sentence", "none", unquoted)
+    table = epb_post.read_rows(rep / "cases.csv")
+    got = sorted((r["friction"], r["milestone"]) for r in table)
+    want_rows = sorted((f"{f:g}", f"{m:g}") for f in (0.5, 0.3, 0.1, 0.0) for m in MILESTONES)
+    check(got == want_rows, "case table rows (friction, milestone)", len(want_rows), got)
+    bad = [r for r in table if not (_finite(r["excavation_ratio"]) and _finite(r["volume_loss_percent"]))]
+    check(not bad, "case table rows without a finite excavation ratio and volume loss", "none", bad[:2])
     text = (rep / "report.md").read_text()
     figures = [line.split("(")[-1].rstrip(")") for line in text.splitlines() if line.startswith("![")]
     missing = [f for f in figures if not (rep / f).exists()]
@@ -77,7 +94,7 @@ def main():
     # cases that ran with different physics are not one study
     (study / "tunnel_mu0.5" / "tunnel_vars.txt").write_text("machine_friction_factor=0\n")
     (study / "tunnel_mu0" / "tunnel_vars.txt").write_text("machine_friction_factor=1\n")
-    p = subprocess.run([sys.executable, str(POST / "study_report.py"), str(study), "--milestone", "0.5",
+    p = subprocess.run([sys.executable, str(POST / "study_report.py"), str(study), *READINGS,
                         "--out", str(study / "report_mixed")], capture_output=True, text=True)
     lines = p.stderr.strip().splitlines()
     check(p.returncode != 0 and len(lines) == 1 and "different deck variables" in p.stderr,
