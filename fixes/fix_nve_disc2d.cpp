@@ -4,12 +4,15 @@
 // at zero, so nve/sphere's other six updates add zero: this fix leaves them
 // out and keeps every remaining expression, in nve/sphere's order, so both
 // integrators give the same trajectory to the last bit (tests/test_contact_path.py).
-// The torque about y reaching it is already scaled by fix slab2d to the
-// disc's inertia, as it is for nve/sphere (which divides by 0.4 m r^2).
+// The torque about y reaching it has been scaled by fix slab2d to the disc's
+// inertia, on every half step (the first of a run too: fix slab2d scales the
+// set-up's torque before the first initial_integrate), as it is for
+// nve/sphere, which divides by 0.4 m r^2 as this fix does.
 
 #include "fix_nve_disc2d.h"
 
 #include <cstring>
+#include <string>
 
 #include "atom.h"
 #include "epb_args.h"

@@ -6,8 +6,19 @@
 // its disc (rho * pi r^2 * t) makes every force, acceleration and stress of
 // the 2D model carry over.  What still differs is the moment of inertia:
 // LIGGGHTS integrates spheres with 2/5 m r^2, a disc has 1/2 m r^2.  Scaling
-// the in-plane torque by (2/5)/(1/2) = 0.8 before the final integration gives
-// exactly the disc's angular acceleration.
+// the in-plane torque by (2/5)/(1/2) = 0.8 gives exactly the disc's angular
+// acceleration with either integrator (nve/sphere or nve/disc2d, which both
+// divide by 2/5 m r^2).  The torque is scaled once every force contribution
+// is in: on a step in pre_final_integrate, after every post_force; for the
+// force a run's set-up computes, in pre_initial_integrate of its first step,
+// after every fix's setup.  Both points come after all fixes of their phase,
+// whatever the order the fixes are defined in, so every half step (the
+// first of a run too) turns the discs with the disc inertia and a run split
+// into pieces integrates as the straight run does.
+//
+// Centres within ytol of the plane are moved onto it at the run's init,
+// before the set-up computes any force: the disc kernel (pair gran/disc2d)
+// ignores y and the stock pair does not, so both see the same slab.
 
 #include "fix_slab2d.h"
 
@@ -29,7 +40,12 @@ const double DISC_INERTIA = 0.5;    // I / (m r^2) of a disc
 }  // namespace
 
 FixSlab2d::FixSlab2d(LAMMPS *lmp, int narg, char **arg)
-    : Fix(lmp, narg, arg), disc_density_(-1.0), thickness_(1.0), torque_scale_(1.0), ymax_(0.0) {
+    : Fix(lmp, narg, arg),
+      disc_density_(-1.0),
+      thickness_(1.0),
+      torque_scale_(1.0),
+      ymax_(0.0),
+      setup_force_pending_(false) {
   using namespace epb_args;
   int iarg = 3;
   bool disc_inertia = true;
@@ -60,7 +76,7 @@ FixSlab2d::FixSlab2d(LAMMPS *lmp, int narg, char **arg)
   extscalar = 1;
 }
 
-int FixSlab2d::setmask() { return PRE_FINAL_INTEGRATE; }
+int FixSlab2d::setmask() { return PRE_INITIAL_INTEGRATE | PRE_FINAL_INTEGRATE; }
 
 void FixSlab2d::init() {
   if (strcmp(update->integrate_style, "verlet") != 0) epb_args::fail(error, this, "needs run_style verlet");
@@ -73,12 +89,23 @@ void FixSlab2d::init() {
   MPI_Allreduce(&bad, &any_bad, 1, MPI_INT, MPI_MAX, world);
   if (any_bad)
     epb_args::fail(error, this, "a particle centre has |y| > ytol: the slab needs centres on y = 0");
+  // Before the set-up's neighbour lists and forces: both contact paths see
+  // every centre on the plane.
+  lock_out_of_plane();
   // In init, before any fix's setup, so fixes that read masses in setup
   // (fix timestep_guard) see the disc masses.
   assign_disc_mass();
 }
 
-void FixSlab2d::setup(int /*vflag*/) { lock_out_of_plane(); }
+// The set-up's force is complete only after every fix's setup: it is locked
+// and scaled at the first step's pre_initial_integrate.
+void FixSlab2d::setup(int /*vflag*/) { setup_force_pending_ = true; }
+
+void FixSlab2d::pre_initial_integrate() {
+  if (!setup_force_pending_) return;
+  setup_force_pending_ = false;
+  complete_force();
+}
 
 void FixSlab2d::assign_disc_mass() {
   // Re-derived at every run from the radius, so it is idempotent and holds for
@@ -103,9 +130,11 @@ void FixSlab2d::lock_out_of_plane() {
   }
 }
 
-void FixSlab2d::pre_final_integrate() {
-  // Runs after every force contribution (pair, walls, other fixes), so the
-  // lock and the inertia correction see the complete force and torque.
+// Runs after every force contribution (pair, walls, other fixes), so the
+// lock and the inertia correction see the complete force and torque.
+void FixSlab2d::pre_final_integrate() { complete_force(); }
+
+void FixSlab2d::complete_force() {
   double **f = atom->f, **torque = atom->torque;
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit)) continue;

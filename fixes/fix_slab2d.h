@@ -22,17 +22,20 @@ class FixSlab2d : public Fix {
   int setmask() override;
   void init() override;
   void setup(int) override;
+  void pre_initial_integrate() override;
   void pre_final_integrate() override;
   double compute_scalar() override;
 
  private:
   void assign_disc_mass();
   void lock_out_of_plane();
+  void complete_force();
 
-  double disc_density_;  // [kg/m3] material density of the 2D discs
-  double thickness_;     // [m] disc thickness the 2D model assumes
-  double torque_scale_;  // sphere inertia / disc inertia, 1 when off
-  double ymax_;          // [m] largest |y| of a centre accepted at setup
+  double disc_density_;       // [kg/m3] material density of the 2D discs
+  double thickness_;          // [m] disc thickness the 2D model assumes
+  double torque_scale_;       // sphere inertia / disc inertia, 1 when off
+  double ymax_;               // [m] largest |y| of a centre accepted at init
+  bool setup_force_pending_;  // the set-up's force is not yet locked and scaled
 };
 
 }  // namespace LAMMPS_NS

@@ -11,6 +11,9 @@ endfunction()
 
 epb_test(slab_mapping_np1 test_slab_mapping.py 1 120)
 epb_test(slab_mapping_np2 test_slab_mapping.py 2 120)
+# split runs against the straight run, a centre within ytol, both contact paths
+epb_test(slab_split_np1 test_slab_mapping.py 1 120 split)
+epb_test(slab_split_np2 test_slab_mapping.py 2 120 split)
 epb_test(local_damping_np1 test_local_damping.py 1 120)
 epb_test(local_damping_np2 test_local_damping.py 2 120)
 epb_test(sleep_block_np1 test_sleep.py 1 300 block)
