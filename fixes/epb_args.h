@@ -1,5 +1,7 @@
 // Argument parsing for the epb-dem fixes: every bad value stops the run with
-// one line that names the fix, the argument and the value.
+// one line that names the fix, the argument and the value.  fail() is for
+// conditions every rank agrees on (error->all), fail_one() for what one rank
+// finds in its own particles (error->one).
 // Header-only, so the fixes still compile as plain sources in a LIGGGHTS tree.
 #ifndef EPB_ARGS_H
 #define EPB_ARGS_H
@@ -33,6 +35,15 @@ inline std::string num(double v) {
   const std::string msg = fix_name(fix) + ": " + what;
   error->all(FLERR, msg.c_str());
   std::abort();  // not reached: Error::all exits
+}
+
+// A condition one rank finds in its own particles: error->one stops the run
+// from that rank alone (MPI_Abort), where a collective error->all reached by
+// only some ranks would hang.  Name the particle (its ID) and the value.
+[[noreturn]] inline void fail_one(Error *error, const Fix *fix, const std::string &what) {
+  const std::string msg = fix_name(fix) + ": " + what;
+  error->one(FLERR, msg.c_str());
+  std::abort();  // not reached: Error::one aborts
 }
 
 // The value after keyword `key` at arg[i]; stops when it is missing.

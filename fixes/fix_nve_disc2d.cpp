@@ -45,9 +45,12 @@ void FixNveDisc2d::init() {
         (modify->fix[i]->igroup == group->find("all") || modify->fix[i]->igroup == igroup))
       covered = true;
   if (!covered) epb_args::fail(error, this, "needs fix slab2d on the same group (or all)");
+  // a rank's own particles: only the rank holding one knows (error->one)
   for (int i = 0; i < atom->nlocal; i++)
-    if ((atom->mask[i] & groupbit) && atom->radius[i] == 0.0)
-      epb_args::fail(error, this, "a particle has radius 0");
+    if ((atom->mask[i] & groupbit) && !(atom->radius[i] > 0.0))
+      epb_args::fail_one(error, this,
+                         "particle " + std::to_string(static_cast<long long>(atom->tag[i])) + " has radius " +
+                             epb_args::num(atom->radius[i]) + ": a disc needs radius > 0");
   reset_dt();
 }
 

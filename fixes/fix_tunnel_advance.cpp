@@ -103,9 +103,9 @@ FixTunnelAdvance::FixTunnelAdvance(LAMMPS *lmp, int narg, char **arg)
   if (std::isnan(face_start_)) fail(error, this, "missing required keyword 'face'");
   if (std::isnan(target_)) target_ = face_start_;
   if (target_ < face_start_)
-    fail(error, this,
-         "'target' " + num(target_) + " is behind 'face' " + num(face_start_) +
-             ": the machine only advances");
+    fail(
+        error, this,
+        "'target' " + num(target_) + " is behind 'face' " + num(face_start_) + ": the machine only advances");
   for (char *mid : mesh_ids_) {
     Fix *f = other_fix(error, modify, this, "meshes", mid, "mesh/surface");
     meshes_.push_back(static_cast<FixMesh *>(f));
@@ -172,10 +172,15 @@ void FixTunnelAdvance::init() {
 void FixTunnelAdvance::check_meshes_stay_in_box() {
   // LIGGGHTS drops mesh elements outside a fixed box without an error; a
   // machine that would leave the box through its travel is refused here.
+  // Once a run has dealt the elements out, a rank holds only those near its
+  // sub-box: the extent is reduced over all ranks, so all of them decide.
   const double ahead = target_ - face_;
   for (size_t k = 0; k < meshes_.size(); k++) {
-    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    meshes_[k]->box_extent(lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]);
+    double mine[6] = {INFINITY, INFINITY, INFINITY, -INFINITY, -INFINITY, -INFINITY};
+    meshes_[k]->box_extent(mine[0], mine[3], mine[1], mine[4], mine[2], mine[5]);
+    double lo[3], hi[3];
+    MPI_Allreduce(mine, lo, 3, MPI_DOUBLE, MPI_MIN, world);
+    MPI_Allreduce(mine + 3, hi, 3, MPI_DOUBLE, MPI_MAX, world);
     const double *blo = domain->boxlo, *bhi = domain->boxhi;
     const double tol = 1e-9 * (bhi[0] - blo[0]);
     char msg[320];

@@ -218,17 +218,26 @@ def abort_output():
     """error->one (MPI_Abort) with the output redirected, no stdbuf: the
     ERROR line is the last line of stdout (stderr holds Open MPI's banner)
     and of the log file, for an error on rank 0 and, on 2 ranks, on rank 1
-    (a per-rank dump file whose rank-1 name is a folder)."""
+    (a per-rank dump file whose rank-1 name is a folder), and a project
+    style's per-particle refusal from the rank that holds the particle (a
+    disc of radius 0 for fix nve/disc2d: bad_fix.in's one particle is on
+    the last rank), which must not wait for the other ranks (no hang)."""
+    last = NP - 1
     cases = [(ROOT / "decks/tunnel/in.tunnel", {"ground": "/nonexistent"}, "Cannot open restart file"),
-             (ROOT / "decks/tunnel/in.tunnel", {"scene": "nosuch"}, "Cannot open input script")]
+             (ROOT / "decks/tunnel/in.tunnel", {"scene": "nosuch"}, "Cannot open input script"),
+             (DECK, {"fixline": "set atom 1 diameter 0"},
+              f"ERROR on proc {last}: fix nve/disc2d integrate: particle 1 has radius 0: a disc needs radius > 0")]
     if NP == 2:
         d = workdir("abort_dump")
         (d / "d1.txt").mkdir()
         cases.append((DECK, {"fixline": f"dump d all custom 1 {d}/d%.txt id x"}, "ERROR on proc 1: Cannot open dump"))
     for deck, variables, want in cases:
         out = workdir("abort")
-        p = engine(deck, dict(variables, out=out), np=NP, cwd=out, timeout=60, stdbuf=False)
         what = f"{deck.name} {variables} on {NP} rank(s), output to a pipe"
+        try:
+            p = engine(deck, dict(variables, out=out), np=NP, cwd=out, timeout=60, stdbuf=False)
+        except subprocess.TimeoutExpired:
+            check(False, f"run ({what})", "stopped by its error within 60 s", "still running after 60 s (hang)")
         check(p.returncode != 0, f"exit status ({what})", "!= 0", p.returncode)
         got = last_line(p.stdout)
         check(got.startswith("ERROR") and want in got, f"last line of stdout ({what})", f"the ERROR line ({want})", got)
