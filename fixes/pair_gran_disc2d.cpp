@@ -27,6 +27,7 @@
 #include "atom.h"
 #include "comm.h"
 #include "contact_model_constants.h"
+#include "domain.h"
 #include "error.h"
 #include "fix.h"
 #include "fix_contact_history.h"
@@ -97,6 +98,12 @@ void PairGranDisc2d::init_granular() {
 // rather than compute something else.
 void PairGranDisc2d::require_supported_setup() {
   if (force->newton_pair) fail(error, "needs 'newton off' (contact history)");
+  // it drops dely: a y-periodic slab thinner than 2 r + skin would list a
+  // disc's own image as a neighbour at distance 0
+  if (domain->yperiodic)
+    fail(error,
+         "needs a non-periodic y boundary (boundary X f Z): it drops the y distance, so a disc would "
+         "meet its own periodic image");
   if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag)
     fail(error, "needs atom_style sphere (radius, omega, torque)");
   if (neighbor->contactDistanceFactor != 1.0)

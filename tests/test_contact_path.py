@@ -237,6 +237,9 @@ def errors():
         ({"fixline": "unfix slab", "contact": "stock", "integrator": "nve/disc2d"},
          "fix nve/disc2d integrate: needs fix slab2d on the same group (or all)"),
         ({"fixline": "print ok", "contact": "gpu"}, "deck slab: 'contact' must be fast|stock, got 'gpu'"),
+        ({"fixline": "print ok", "boundary": "f p f"},
+         "pair gran/disc2d: needs a non-periodic y boundary (boundary X f Z): it drops the y distance, so a disc "
+         "would meet its own periodic image"),
     ]
     for variables, message in cases:
         rc, text = run(one_disc, variables, np=NP, expect_ok=False)
