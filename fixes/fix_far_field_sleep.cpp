@@ -25,7 +25,11 @@
 //
 // The sleeping set is a group (`ID_asleep`): its mask bit travels with
 // migration, ghost borders and restart files; between re-neighbourings the
-// fix sends the bit to the ghosts after each decision.
+// fix sends the bit to the ghosts after each decision.  Only the fix group
+// sleeps: a fix defined again (same ID) starts with the group empty unless
+// it resumes a restart file's state, and a particle outside the fix group
+// (a restart's sleeper given to a fix on another group) is woken at set-up.
+// A particle created while the fix exists starts awake with a new window.
 
 #include "fix_far_field_sleep.h"
 
@@ -51,7 +55,7 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 namespace {
-const int REF_COLUMNS = 3;                    // x, z at the window start; 1 if a full window runs
+const int REF_COLUMNS = 3;  // x, z at the window start; 1 if a full window runs
 
 double clamp_positive(double v) { return v > 0.0 ? v : 0.0; }
 }  // namespace
@@ -116,10 +120,13 @@ FixFarFieldSleep::FixFarFieldSleep(LAMMPS *lmp, int narg, char **arg)
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
     fail(error, this, "needs atom_style sphere (radius, mass, omega, torque)");
 
-  // the sleeping set as a group: a restart file brings it back
+  // the sleeping set as a group: a restart file brings it back; any other
+  // bits of it (a fix of this ID defined before) are stale
   group_name_ = std::string(id) + "_asleep";
   if (group->find(group_name_.c_str()) < 0) group->create(group_name_.c_str(), nullptr);
   sleep_bit_ = group->bitmask[group->find(group_name_.c_str())];
+  if (!modify->have_restart_data(this))
+    for (int i = 0; i < atom->nlocal + atom->nghost; i++) atom->mask[i] &= ~sleep_bit_;
 
   restart_peratom = 1;
   peratom_flag = 1;
@@ -132,6 +139,7 @@ FixFarFieldSleep::FixFarFieldSleep(LAMMPS *lmp, int narg, char **arg)
   extscalar = 0;
   extvector = 0;
   comm_forward = 1;
+  create_attribute = 1;  // set_arrays for particles created while it exists
 
   FixFarFieldSleep::grow_arrays(atom->nmax);  // this class's: called from the constructor
   atom->add_callback(0);
@@ -179,7 +187,16 @@ void FixFarFieldSleep::pre_force(int /*vflag*/) { full_pass_ = update->ntimestep
 // a restart file, decides as the straight run does.
 void FixFarFieldSleep::setup(int /*vflag*/) {
   epb_timer::Scope timed(self_seconds_);
-  for (int i = 0; i < atom->nlocal; i++) asleep_[i] = (atom->mask[i] & sleep_bit_) ? 1.0 : 0.0;
+  int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++) {
+    // outside the fix group nothing sleeps (nothing would wake it)
+    if (!(mask[i] & groupbit) && (mask[i] & sleep_bit_)) {
+      mask[i] &= ~sleep_bit_;
+      set_reference(i, false);
+    }
+    asleep_[i] = (mask[i] & sleep_bit_) ? 1.0 : 0.0;
+  }
+  comm->forward_comm_fix(this);  // the ghosts' sleep bits, for the pair
   freeze_sleepers();
 }
 
@@ -257,7 +274,7 @@ void FixFarFieldSleep::freeze_sleepers() {
   const int *mask = atom->mask;
   double **v = atom->v, **omega = atom->omega, **f = atom->f, **torque = atom->torque;
   for (int i = 0; i < atom->nlocal; i++)
-    if (mask[i] & sleep_bit_)
+    if ((mask[i] & groupbit) && (mask[i] & sleep_bit_))
       for (int k = 0; k < 3; k++) v[i][k] = omega[i][k] = f[i][k] = torque[i][k] = 0.0;
 }
 
@@ -295,6 +312,14 @@ void FixFarFieldSleep::grow_arrays(int nmax) {
 void FixFarFieldSleep::copy_arrays(int i, int j, int /*delflag*/) {
   for (int k = 0; k < REF_COLUMNS; k++) ref_[j][k] = ref_[i][k];
   asleep_[j] = asleep_[i];
+}
+
+// A particle created while the fix exists (create_atoms, fix insert): awake,
+// its window starting where it is.
+void FixFarFieldSleep::set_arrays(int i) {
+  atom->mask[i] &= ~sleep_bit_;
+  asleep_[i] = 0.0;
+  set_reference(i, false);
 }
 
 int FixFarFieldSleep::pack_exchange(int i, double *buf) {

@@ -18,6 +18,9 @@ epb_test(local_damping_np1 test_local_damping.py 1 120)
 epb_test(local_damping_np2 test_local_damping.py 2 120)
 epb_test(sleep_block_np1 test_sleep.py 1 300 block)
 epb_test(sleep_block_np2 test_sleep.py 2 300 block)
+# particles created, the fix redefined, a sleeper outside the fix group
+epb_test(sleep_events_np1 test_sleep.py 1 120 events)
+epb_test(sleep_events_np2 test_sleep.py 2 120 events)
 epb_test(fix_errors_np1 test_fix_errors.py 1 900)
 epb_test(machine_meshes test_meshes.py 1 60)
 # an error on one rank (MPI_Abort) keeps its ERROR line, output redirected

@@ -24,8 +24,17 @@ tunnel  the tiny tunnel drive (0.3 -> 0.6 m) with -var sleep on:
         history, field and contact dumps as sleep off, byte for byte.
 restart (1 rank) the drive stopped at 0.45 m and resumed from its restart
         file gives the straight run's history, byte for byte.
+events  four discs at rest on a floor, all asleep (tests/decks/sleep_events.in),
+        then between runs:
+        - a disc deleted and one created in its place starts awake with its
+          own window: 3 asleep at the next window boundary, 4 at the one
+          after (a stale row would put it to sleep at the first);
+        - the fix defined again with the same ID starts with none asleep;
+        - read back from a restart with the fix on a group without one
+          sleeper (tests/decks/sleep_resume.in): that disc is awake, and
+          thrown upward it rises v t - g t^2 / 2 within 0.5 %.
 
-  test_sleep.py {block|tunnel|restart} --np N [--ground DIR]
+  test_sleep.py {block|tunnel|restart|events} --np N [--ground DIR]
 """
 import filecmp
 import pathlib
@@ -40,7 +49,7 @@ from epb_testlib import DECKS, ROOT, check, epb_post, history, main_np, make_pac
 import epb_vtk  # noqa: E402 (post/, on the path through epb_testlib)
 
 NP = main_np()
-MODES = ("block", "tunnel", "restart")
+MODES = ("block", "tunnel", "restart", "events")
 MODE = next((a for a in sys.argv[1:] if a in MODES), None)
 D50 = 0.0076
 
@@ -153,7 +162,41 @@ def restart():
     check(max(r["asleep"] for r in b) > 0, "particles asleep in the resumed drive", "> 0", max(r["asleep"] for r in b))
 
 
+def asleep_at(blocks, step):
+    """The sleepers counted at `step`, in the last run whose rows hold it."""
+    rows = [b["asleep"][b["Step"].index(step)] for b in blocks if step in b["Step"]]
+    return rows[-1] if rows else None
+
+
+def events():
+    out = workdir("sleep_events")
+    _, text = run(ROOT / "tests/decks/sleep_events.in", {"case": "new"}, np=NP, cwd=out)
+    b = thermo_blocks(text)
+    check(asleep_at(b, 200) == 4, "discs asleep at step 200 (before any change)", 4, asleep_at(b, 200))
+    got = (asleep_at(b, 300), asleep_at(b, 400))
+    check(got == (3, 4), f"discs asleep at steps 300 and 400, a disc created at step 250 in a deleted one's "
+          f"place ({NP} rank(s))", "(3, 4): awake, its window from its creation", got)
+
+    _, text = run(ROOT / "tests/decks/sleep_events.in", {"case": "redefine"}, np=NP, cwd=out)
+    b = thermo_blocks(text)
+    got = (asleep_at(b, 200), b[1]["asleep"][0], asleep_at(b, 350), asleep_at(b, 450))
+    check(got == (4, 0, 0, 4), f"discs asleep at step 200, at the set-up after the fix is defined again with its ID "
+          f"(step 250), at 350 and 450 ({NP} rank(s))", "(4, 0, 0, 4)", got)
+
+    restart = out / "events.restart"
+    run(ROOT / "tests/decks/sleep_events.in", {"case": "leave", "restart_file": restart}, np=NP, cwd=out)
+    v_up = 0.05
+    _, text = run(ROOT / "tests/decks/sleep_resume.in", {"restart_file": restart, "v_up": v_up}, np=NP, cwd=out)
+    r = thermo_blocks(text)[-1]
+    check(r["asleep"][0] == 3, f"sleepers at the set-up, the restart's four with one outside the fix group ({NP} "
+          f"rank(s))", 3, r["asleep"][0])
+    t = (r["Step"][-1] - r["Step"][0]) * r["dt_now"][0]
+    rise, want = r["z_last"][-1] - r["z_last"][0], v_up * t - 0.5 * 9.81 * t * t
+    check(abs(rise - want) <= 0.005 * want, f"rise of the disc outside the fix group, thrown at {v_up} m/s [m]",
+          f"{want:.6g} (v t - g t^2 / 2) within 0.5 %", f"{rise:.6g}")
+
+
 if __name__ == "__main__":
     if MODE is None:
         sys.exit(f"test_sleep.py: give a mode, one of {'|'.join(MODES)}")
-    {"block": block, "tunnel": tunnel, "restart": restart}[MODE]()
+    {"block": block, "tunnel": tunnel, "restart": restart, "events": events}[MODE]()
