@@ -17,6 +17,11 @@
 // per-particle arrays that migrate with the particles (the restart's own
 // copy would not).  The meshes must be defined after the fix: a mesh hands
 // its elements to the ranks at its first set-up, after this one.
+//
+// LIGGGHTS keeps the cuts as fractions of the box, so they move with it: a
+// run whose box differs from the one the cuts were made in (change_box
+// between runs) is split again at its set-up, and shrink-wrapped boundaries,
+// which move the box at every re-neighbouring, are refused.
 
 #include "fix_rank_split.h"
 
@@ -36,8 +41,19 @@
 
 using namespace LAMMPS_NS;
 
+namespace {
+// two histograms of 8-byte counts per bin and dimension: 16 MB at most
+const int MAX_BINS = 1 << 20;
+}  // namespace
+
 FixRankSplit::FixRankSplit(LAMMPS *lmp, int narg, char **arg)
-    : Fix(lmp, narg, arg), bins_(4096), requested_{0, 1, 0}, shares_{0.0, 0.0, 0.0}, done_(false) {
+    : Fix(lmp, narg, arg),
+      bins_(4096),
+      requested_{0, 1, 0},
+      shares_{0.0, 0.0, 0.0},
+      done_(false),
+      split_lo_{0.0, 0.0, 0.0},
+      split_hi_{0.0, 0.0, 0.0} {
   using namespace epb_args;
   for (int iarg = 3; iarg < narg;) {
     if (std::strcmp(arg[iarg], "grid") == 0) {
@@ -45,7 +61,12 @@ FixRankSplit::FixRankSplit(LAMMPS *lmp, int narg, char **arg)
       requested_[2] = integer(error, this, "grid", value_of(error, this, narg, arg, iarg + 2, "grid"), 1);
       iarg += 3;
     } else if (std::strcmp(arg[iarg], "bins") == 0) {
-      bins_ = integer(error, this, "bins", value_of(error, this, narg, arg, iarg + 1, "bins"), 16);
+      const char *text = value_of(error, this, narg, arg, iarg + 1, "bins");
+      bins_ = integer(error, this, "bins", text, 16);
+      if (bins_ > MAX_BINS)
+        fail(error, this,
+             "'bins' must be <= " + std::to_string(MAX_BINS) + " (two 8-byte counts per bin), got '" + text +
+                 "'");
       iarg += 2;
     } else {
       unknown_keyword(error, this, arg[iarg]);
@@ -54,6 +75,7 @@ FixRankSplit::FixRankSplit(LAMMPS *lmp, int narg, char **arg)
   if (igroup != 0)
     fail(error, this, std::string("group must be all (the cuts count every particle), got '") + arg[1] + "'");
   if (domain->triclinic) fail(error, this, "needs an orthogonal box");
+  require_fixed_box();
   if (requested_[0] && requested_[0] * requested_[2] != comm->nprocs)
     fail(error, this,
          "'grid' " + std::to_string(requested_[0]) + " " + std::to_string(requested_[2]) +
@@ -74,12 +96,35 @@ FixRankSplit::FixRankSplit(LAMMPS *lmp, int narg, char **arg)
 
 int FixRankSplit::setmask() { return FixConst::PRE_EXCHANGE; }
 
-// Once, at the first run's set-up: the fixes that keep state in a restart
-// have read it back by then (the pair's contact history at its init), and
-// the meshes hand out their elements after this (their first setup_pre_force).
+// The cuts are fractions of the box: a box that moves while the cuts stay
+// would carry them off the particles' quantiles without a word.
+void FixRankSplit::require_fixed_box() {
+  for (int d = 0; d < 3; d++)
+    for (int side = 0; side < 2; side++)
+      if (domain->boundary[d][side] >= 2)
+        epb_args::fail(error, this,
+                       std::string("needs fixed or periodic boundaries (boundary f|p), got shrink-wrapped ") +
+                           "xyz"[d] + (side ? "hi" : "lo") +
+                           ": the box would move at every re-neighbouring, and the cuts with it");
+}
+
+void FixRankSplit::init() { require_fixed_box(); }
+
+// At the first run's set-up: the fixes that keep state in a restart have
+// read it back by then (the pair's contact history at its init), and the
+// meshes hand out their elements after this (their first setup_pre_force).
+// Again at the set-up of a run whose box is not the one the cuts were made
+// in (change_box between runs).
 void FixRankSplit::setup_pre_exchange() {
-  if (done_) return;
+  bool same_box = done_;
+  for (int k = 0; k < 3; k++)
+    same_box = same_box && domain->boxlo[k] == split_lo_[k] && domain->boxhi[k] == split_hi_[k];
+  if (same_box) return;
   done_ = true;
+  for (int k = 0; k < 3; k++) {
+    split_lo_[k] = domain->boxlo[k];
+    split_hi_[k] = domain->boxhi[k];
+  }
   // the particles' extent
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
   for (int i = 0; i < atom->nlocal; i++)
@@ -149,8 +194,11 @@ std::vector<double> FixRankSplit::cuts(int dim, int parts) const {
   const double lo = domain->boxlo[dim], width = domain->prd[dim];
   std::vector<double> local(bins_, 0.0), count(bins_, 0.0);
   for (int i = 0; i < atom->nlocal; i++) {
-    const int b = static_cast<int>((atom->x[i][dim] - lo) / width * bins_);
-    local[std::min(std::max(b, 0), bins_ - 1)] += 1.0;
+    // clamped as a double: a NaN or huge coordinate has no int value
+    double t = (atom->x[i][dim] - lo) / width * bins_;
+    if (!(t >= 0.0)) t = 0.0;
+    if (t > bins_ - 1) t = bins_ - 1;
+    local[static_cast<int>(t)] += 1.0;
   }
   MPI_Allreduce(local.data(), count.data(), bins_, MPI_DOUBLE, MPI_SUM, world);
   double total = 0.0;

@@ -26,6 +26,8 @@ epb_test(machine_meshes test_meshes.py 1 60)
 # an error on one rank (MPI_Abort) keeps its ERROR line, output redirected
 epb_test(abort_output_np1 test_fix_errors.py 1 120 abort)
 epb_test(abort_output_np2 test_fix_errors.py 2 120 abort)
+# fix rank_split cuts again after change_box
+epb_test(rank_split_box_np2 test_fix_errors.py 2 120 resplit)
 # unfix of fix tunnel_advance and its mesh in either order (also sanitized)
 epb_test(unfix_order_np1 test_fix_errors.py 1 120 unfix)
 epb_test(calibration_shear_np1 test_calibration.py 1 900 shear)

@@ -3,8 +3,14 @@
 deck: each must stop the run with a non-zero exit and one ERROR line that
 names the fix (or deck), the argument and the value, with no crash and no
 hang.  Cases are generated from tables of keywords (variables) and their
-kinds, so every keyword meets every fault of its kind."""
+kinds, so every keyword meets every fault of its kind.
 
+  test_fix_errors.py [abort|unfix|resplit] --np N
+abort: error->one output kept with the output redirected; unfix: unfix of
+fix tunnel_advance and its mesh in either order; resplit: fix rank_split
+cuts again after change_box."""
+
+import re
 import subprocess
 import sys
 
@@ -90,9 +96,24 @@ LINE_FAULTS = [
     ("rank_split", "fix bad all rank_split grid 0 1", "'grid' must be an integer >= 1, got '0'"),
     ("rank_split", "fix bad all rank_split bins 8", "'bins' must be an integer >= 16, got '8'"),
     ("rank_split", "fix bad all rank_split", "fix shield (mesh/surface) is defined before it: define rank_split before the meshes"),
+    ("rank_split", "fix bad all rank_split bins 2000000000", "'bins' must be <= 1048576 (two 8-byte counts per bin), got '2000000000'"),
+    ("rank_split", "fix bad all rank_split bins 1048577", "'bins' must be <= 1048576 (two 8-byte counts per bin), got '1048577'"),
     ("timestep_guard", "fix bad all timestep_guard fmax 0.1", "missing required keyword 'kmax'"),
     ("timestep_guard", "fix bad all timestep_guard kmax 1e8 fmax 2.5", "'fmax' must be < 2 (velocity Verlet's stability limit), got 2.5"),
     ("timestep_guard", "fix bad all timestep_guard kmax 1e30 fmax 0.2", "timestep"),
+]
+
+# faults of the deck around the fix line (bad_fix.in's variables): (style,
+# line, variables, expected message)
+SETTING_FAULTS = [
+    ("rank_split", "fix bad all rank_split", {"boundary": "f f s"},
+     "needs fixed or periodic boundaries (boundary f|p), got shrink-wrapped zlo: the box would move at every "
+     "re-neighbouring, and the cuts with it"),
+    ("rank_split", "fix bad all rank_split", {"boundary": "m f f"},
+     "needs fixed or periodic boundaries (boundary f|p), got shrink-wrapped xlo"),
+    # set after the fix is defined: refused at the run's init
+    ("rank_split", "fix bad all rank_split", {"postlude": "change_box all boundary f f s"},
+     "needs fixed or periodic boundaries (boundary f|p), got shrink-wrapped zlo"),
 ]
 
 # fix deck_check lines run on their own: (line, the ERROR text expected, or
@@ -179,6 +200,19 @@ def cases():
         yield style, f"fix bad all {style} {head} {base} frobnicate 1", "unknown keyword 'frobnicate'", prelude
     for style, line, want in LINE_FAULTS:
         yield style, line, want, FIXES[style][2]
+
+
+def setting_cases():
+    """A fix line in a deck whose settings it refuses; returns the failures."""
+    failures = []
+    for style, line, variables, want in SETTING_FAULTS:
+        rc, text = run(DECK, dict(variables, fixline=line), np=NP, timeout=60, expect_ok=False)
+        errors = [l for l in text.splitlines() if l.startswith("ERROR")]
+        expected = f"ERROR: fix {style} bad: {want}"
+        got = f"rc {rc}: " + (errors[0] if errors else "(no ERROR line)")
+        if rc == 0 or not errors or not errors[0].startswith(expected):
+            failures.append(f"[{line}; {variables}] expected '{expected}', got {got}")
+    return failures
 
 
 def order_cases():
@@ -268,9 +302,29 @@ def unfix_order():
               f"exit {rc}" + (f": {bad}" if bad else ""))
 
 
+def resplit():
+    """fix rank_split, then change_box doubling the box in x with the
+    particles left where they were (tests/decks/rank_split_box.in): the
+    next run cuts again for the new box, and its ranks hold near-equal
+    shares (Nlocal of the run, as after the first split) instead of all
+    particles on the first rank."""
+    _, text = run(ROOT / "tests/decks/rank_split_box.in", {}, np=NP)
+    reports = [l for l in text.splitlines() if l.startswith("fix rank_split:")]
+    check(len(reports) == 2, f"rank_split report lines, a run before and one after change_box ({NP} ranks)", 2,
+          len(reports))
+    shares = [tuple(map(int, m)) for m in re.findall(r"Nlocal:\s+\S+ ave (\d+) max (\d+) min", text)]
+    total = int(re.search(r"Created (\d+) atoms", text).group(1))
+    check(len(shares) == 2, "Nlocal lines (one per run)", 2, len(shares))
+    most, fewest = shares[1]
+    check(most <= 0.55 * total, f"largest particle count of a rank in the run after change_box (of {total}, {NP} ranks)",
+          f"<= {0.55 * total:g} (55 %), as after the first split ({shares[0][0]})", f"{most} (fewest {fewest})")
+
+
 def main():
     if "abort" in sys.argv[1:]:
         return abort_output()
+    if "resplit" in sys.argv[1:]:
+        return resplit()
     if "unfix" in sys.argv[1:]:
         return unfix_order()
     mesh = make_machine_meshes()
@@ -288,8 +342,8 @@ def main():
         if rc == 0 or not errors or not got.startswith(f"ERROR: {expected}") or "Segmentation" in text:
             failures.append(f"[{line}] expected rc != 0 and 'ERROR: {expected}', got rc {rc}: {got}")
     n_fix = n
-    failures += deck_check_cases() + order_cases()
-    n += len(DECK_CHECK_CASES) + len(ORDER_FAULTS)
+    failures += deck_check_cases() + order_cases() + setting_cases()
+    n += len(DECK_CHECK_CASES) + len(ORDER_FAULTS) + len(SETTING_FAULTS)
     for deck, var, value in deck_cases():
         n += 1
         out = workdir("bad_deck")
