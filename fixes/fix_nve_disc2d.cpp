@@ -4,12 +4,15 @@
 // at zero, so nve/sphere's other six updates add zero: this fix leaves them
 // out and keeps every remaining expression, in nve/sphere's order, so both
 // integrators give the same trajectory to the last bit (tests/test_contact_path.py).
-// The torque about y reaching it is already scaled by fix slab2d to the
-// disc's inertia, as it is for nve/sphere (which divides by 0.4 m r^2).
+// The torque about y reaching it has been scaled by fix slab2d to the disc's
+// inertia, on every half step (the first of a run too: fix slab2d scales the
+// set-up's torque before the first initial_integrate), as it is for
+// nve/sphere, which divides by 0.4 m r^2 as this fix does.
 
 #include "fix_nve_disc2d.h"
 
 #include <cstring>
+#include <string>
 
 #include "atom.h"
 #include "epb_args.h"
@@ -42,9 +45,12 @@ void FixNveDisc2d::init() {
         (modify->fix[i]->igroup == group->find("all") || modify->fix[i]->igroup == igroup))
       covered = true;
   if (!covered) epb_args::fail(error, this, "needs fix slab2d on the same group (or all)");
+  // a rank's own particles: only the rank holding one knows (error->one)
   for (int i = 0; i < atom->nlocal; i++)
-    if ((atom->mask[i] & groupbit) && atom->radius[i] == 0.0)
-      epb_args::fail(error, this, "a particle has radius 0");
+    if ((atom->mask[i] & groupbit) && !(atom->radius[i] > 0.0))
+      epb_args::fail_one(error, this,
+                         "particle " + std::to_string(static_cast<long long>(atom->tag[i])) + " has radius " +
+                             epb_args::num(atom->radius[i]) + ": a disc needs radius > 0");
   reset_dt();
 }
 

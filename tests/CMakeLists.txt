@@ -11,15 +11,23 @@ endfunction()
 
 epb_test(slab_mapping_np1 test_slab_mapping.py 1 120)
 epb_test(slab_mapping_np2 test_slab_mapping.py 2 120)
+# split runs against the straight run, a centre within ytol, both contact paths
+epb_test(slab_split_np1 test_slab_mapping.py 1 120 split)
+epb_test(slab_split_np2 test_slab_mapping.py 2 120 split)
 epb_test(local_damping_np1 test_local_damping.py 1 120)
 epb_test(local_damping_np2 test_local_damping.py 2 120)
 epb_test(sleep_block_np1 test_sleep.py 1 300 block)
 epb_test(sleep_block_np2 test_sleep.py 2 300 block)
+# particles created, the fix redefined, a sleeper outside the fix group
+epb_test(sleep_events_np1 test_sleep.py 1 120 events)
+epb_test(sleep_events_np2 test_sleep.py 2 120 events)
 epb_test(fix_errors_np1 test_fix_errors.py 1 900)
 epb_test(machine_meshes test_meshes.py 1 60)
 # an error on one rank (MPI_Abort) keeps its ERROR line, output redirected
 epb_test(abort_output_np1 test_fix_errors.py 1 120 abort)
 epb_test(abort_output_np2 test_fix_errors.py 2 120 abort)
+# fix rank_split cuts again after change_box
+epb_test(rank_split_box_np2 test_fix_errors.py 2 120 resplit)
 # unfix of fix tunnel_advance and its mesh in either order (also sanitized)
 epb_test(unfix_order_np1 test_fix_errors.py 1 120 unfix)
 epb_test(calibration_shear_np1 test_calibration.py 1 900 shear)

@@ -3,8 +3,14 @@
 deck: each must stop the run with a non-zero exit and one ERROR line that
 names the fix (or deck), the argument and the value, with no crash and no
 hang.  Cases are generated from tables of keywords (variables) and their
-kinds, so every keyword meets every fault of its kind."""
+kinds, so every keyword meets every fault of its kind.
 
+  test_fix_errors.py [abort|unfix|resplit] --np N
+abort: error->one output kept with the output redirected; unfix: unfix of
+fix tunnel_advance and its mesh in either order; resplit: fix rank_split
+cuts again after change_box."""
+
+import re
 import subprocess
 import sys
 
@@ -93,9 +99,24 @@ LINE_FAULTS = [
     ("rank_split", "fix bad all rank_split grid 0 1", "'grid' must be an integer >= 1, got '0'"),
     ("rank_split", "fix bad all rank_split bins 8", "'bins' must be an integer >= 16, got '8'"),
     ("rank_split", "fix bad all rank_split", "fix shield (mesh/surface) is defined before it: define rank_split before the meshes"),
+    ("rank_split", "fix bad all rank_split bins 2000000000", "'bins' must be <= 1048576 (two 8-byte counts per bin), got '2000000000'"),
+    ("rank_split", "fix bad all rank_split bins 1048577", "'bins' must be <= 1048576 (two 8-byte counts per bin), got '1048577'"),
     ("timestep_guard", "fix bad all timestep_guard fmax 0.1", "missing required keyword 'kmax'"),
     ("timestep_guard", "fix bad all timestep_guard kmax 1e8 fmax 2.5", "'fmax' must be < 2 (velocity Verlet's stability limit), got 2.5"),
     ("timestep_guard", "fix bad all timestep_guard kmax 1e30 fmax 0.2", "timestep"),
+]
+
+# faults of the deck around the fix line (bad_fix.in's variables): (style,
+# line, variables, expected message)
+SETTING_FAULTS = [
+    ("rank_split", "fix bad all rank_split", {"boundary": "f f s"},
+     "needs fixed or periodic boundaries (boundary f|p), got shrink-wrapped zlo: the box would move at every "
+     "re-neighbouring, and the cuts with it"),
+    ("rank_split", "fix bad all rank_split", {"boundary": "m f f"},
+     "needs fixed or periodic boundaries (boundary f|p), got shrink-wrapped xlo"),
+    # set after the fix is defined: refused at the run's init
+    ("rank_split", "fix bad all rank_split", {"postlude": "change_box all boundary f f s"},
+     "needs fixed or periodic boundaries (boundary f|p), got shrink-wrapped zlo"),
 ]
 
 # fix deck_check lines run on their own: (line, the ERROR text expected, or
@@ -184,6 +205,19 @@ def cases():
         yield style, line, want, FIXES[style][2]
 
 
+def setting_cases():
+    """A fix line in a deck whose settings it refuses; returns the failures."""
+    failures = []
+    for style, line, variables, want in SETTING_FAULTS:
+        rc, text = run(DECK, dict(variables, fixline=line), np=NP, timeout=60, expect_ok=False)
+        errors = [l for l in text.splitlines() if l.startswith("ERROR")]
+        expected = f"ERROR: fix {style} bad: {want}"
+        got = f"rc {rc}: " + (errors[0] if errors else "(no ERROR line)")
+        if rc == 0 or not errors or not errors[0].startswith(expected):
+            failures.append(f"[{line}; {variables}] expected '{expected}', got {got}")
+    return failures
+
+
 def order_cases():
     """A fix that must come after others, with one defined after it."""
     failures = []
@@ -221,17 +255,26 @@ def abort_output():
     """error->one (MPI_Abort) with the output redirected, no stdbuf: the
     ERROR line is the last line of stdout (stderr holds Open MPI's banner)
     and of the log file, for an error on rank 0 and, on 2 ranks, on rank 1
-    (a per-rank dump file whose rank-1 name is a folder)."""
+    (a per-rank dump file whose rank-1 name is a folder), and a project
+    style's per-particle refusal from the rank that holds the particle (a
+    disc of radius 0 for fix nve/disc2d: bad_fix.in's one particle is on
+    the last rank), which must not wait for the other ranks (no hang)."""
+    last = NP - 1
     cases = [(ROOT / "decks/tunnel/in.tunnel", {"ground": "/nonexistent"}, "Cannot open restart file"),
-             (ROOT / "decks/tunnel/in.tunnel", {"scene": "nosuch"}, "Cannot open input script")]
+             (ROOT / "decks/tunnel/in.tunnel", {"scene": "nosuch"}, "Cannot open input script"),
+             (DECK, {"fixline": "set atom 1 diameter 0"},
+              f"ERROR on proc {last}: fix nve/disc2d integrate: particle 1 has radius 0: a disc needs radius > 0")]
     if NP == 2:
         d = workdir("abort_dump")
         (d / "d1.txt").mkdir()
         cases.append((DECK, {"fixline": f"dump d all custom 1 {d}/d%.txt id x"}, "ERROR on proc 1: Cannot open dump"))
     for deck, variables, want in cases:
         out = workdir("abort")
-        p = engine(deck, dict(variables, out=out), np=NP, cwd=out, timeout=60, stdbuf=False)
         what = f"{deck.name} {variables} on {NP} rank(s), output to a pipe"
+        try:
+            p = engine(deck, dict(variables, out=out), np=NP, cwd=out, timeout=60, stdbuf=False)
+        except subprocess.TimeoutExpired:
+            check(False, f"run ({what})", "stopped by its error within 60 s", "still running after 60 s (hang)")
         check(p.returncode != 0, f"exit status ({what})", "!= 0", p.returncode)
         got = last_line(p.stdout)
         check(got.startswith("ERROR") and want in got, f"last line of stdout ({what})", f"the ERROR line ({want})", got)
@@ -262,9 +305,29 @@ def unfix_order():
               f"exit {rc}" + (f": {bad}" if bad else ""))
 
 
+def resplit():
+    """fix rank_split, then change_box doubling the box in x with the
+    particles left where they were (tests/decks/rank_split_box.in): the
+    next run cuts again for the new box, and its ranks hold near-equal
+    shares (Nlocal of the run, as after the first split) instead of all
+    particles on the first rank."""
+    _, text = run(ROOT / "tests/decks/rank_split_box.in", {}, np=NP)
+    reports = [l for l in text.splitlines() if l.startswith("fix rank_split:")]
+    check(len(reports) == 2, f"rank_split report lines, a run before and one after change_box ({NP} ranks)", 2,
+          len(reports))
+    shares = [tuple(map(int, m)) for m in re.findall(r"Nlocal:\s+\S+ ave (\d+) max (\d+) min", text)]
+    total = int(re.search(r"Created (\d+) atoms", text).group(1))
+    check(len(shares) == 2, "Nlocal lines (one per run)", 2, len(shares))
+    most, fewest = shares[1]
+    check(most <= 0.55 * total, f"largest particle count of a rank in the run after change_box (of {total}, {NP} ranks)",
+          f"<= {0.55 * total:g} (55 %), as after the first split ({shares[0][0]})", f"{most} (fewest {fewest})")
+
+
 def main():
     if "abort" in sys.argv[1:]:
         return abort_output()
+    if "resplit" in sys.argv[1:]:
+        return resplit()
     if "unfix" in sys.argv[1:]:
         return unfix_order()
     mesh = make_machine_meshes()
@@ -282,8 +345,8 @@ def main():
         if rc == 0 or not errors or not got.startswith(f"ERROR: {expected}") or "Segmentation" in text:
             failures.append(f"[{line}] expected rc != 0 and 'ERROR: {expected}', got rc {rc}: {got}")
     n_fix = n
-    failures += deck_check_cases() + order_cases()
-    n += len(DECK_CHECK_CASES) + len(ORDER_FAULTS)
+    failures += deck_check_cases() + order_cases() + setting_cases()
+    n += len(DECK_CHECK_CASES) + len(ORDER_FAULTS) + len(SETTING_FAULTS)
     for deck, var, value in deck_cases():
         n += 1
         out = workdir("bad_deck")
