@@ -48,6 +48,10 @@ add_test(NAME fixes_compile_in_tree
          COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target epb_intree_check)
 set_tests_properties(fixes_compile_in_tree PROPERTIES TIMEOUT 600)
 
+# ./epb: an unknown word named in one line on stderr, then the usage, exit 2.
+add_test(NAME epb_script_usage COMMAND ${EPB_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_epb_script.py)
+set_tests_properties(epb_script_usage PROPERTIES TIMEOUT 60)
+
 # liggghts-epb -h lists the project's styles beside the stock ones.
 add_test(NAME help_lists_project_fixes COMMAND $<TARGET_FILE:liggghts-epb> -h)
 set_tests_properties(help_lists_project_fixes PROPERTIES
