@@ -44,7 +44,7 @@ def command(a, scene, path, np, out):
         embed = 0.3  # decks/tunnel/in.tunnel's launch face position (prototype m)
         return epb_post.liggghts_command(a.exe, ROOT / "decks/tunnel/in.tunnel",
                                          dict(both, ground=a.ground, out=out, milestones=f"{embed + a.advance:g}",
-                                              python=sys.executable, progress=100000), out / "log.liggghts", np)
+                                              python=sys.executable, progress=100000), out / "log.tunnel", np)
     data, width = a.data[scene]
     steps = a.hold_steps if scene == "hold" else a.tiled_steps
     return epb_post.liggghts_command(a.exe, HERE / "decks/in.hold", dict(both, data=data, width=width, steps=steps),

@@ -153,7 +153,7 @@ def variables(a, value):
 def run(exe, scene, v, out, np_):
     out.mkdir(parents=True, exist_ok=True)
     cmd = epb_post.liggghts_command(exe, ROOT / DECK[scene], dict(v, out=out, python=sys.executable),
-                                    out / "log.lammps", np_)
+                                    epb_post.deck_log(DECK[scene], out), np_)
     t0 = time.time()
     p = subprocess.run(cmd, cwd=out, capture_output=True, text=True)
     wall = time.time() - t0
@@ -165,15 +165,16 @@ def run(exe, scene, v, out, np_):
     return wall, (errors[-1] if errors else f"exit {p.returncode}")
 
 
-def particles(out):
+def particles(out, scene):
     """Particles of the run's last timed loop (its log's "Loop time ... with N atoms")."""
-    loops = re.findall(r"Loop time of .* with (\d+) atoms", (out / "log.lammps").read_text())
+    loops = re.findall(r"Loop time of .* with (\d+) atoms", epb_post.deck_log(DECK[scene], out).read_text())
     return int(loops[-1]) if loops else 0
 
 
-def total_steps(out):
+def total_steps(out, scene):
     """Steps of every timed loop of a run (its log's "Loop time ... for N steps")."""
-    return sum(int(n) for n in re.findall(r"Loop time of .* for (\d+) steps", (out / "log.lammps").read_text()))
+    text = epb_post.deck_log(DECK[scene], out).read_text()
+    return sum(int(n) for n in re.findall(r"Loop time of .* for (\d+) steps", text))
 
 
 def asleep_share(out):
@@ -190,20 +191,21 @@ def measure(a, out, v):
     if scene == "shear":
         s, h = shear_results.summarize(out)
         # rate d50 sqrt(rho / sigma), as the deck prints it
-        inertial = float(re.search(r"inertial number (\S+)", (out / "log.lammps").read_text()).group(1))
+        inertial = float(re.search(r"inertial number (\S+)", epb_post.deck_log(DECK[scene], out).read_text()).group(1))
         # rows where the servo held sigma within 20 %: a platen that loses
         # contact for a moment makes tau / sigma spike (found at dt_frac 0.2-0.3)
         held = abs(h["sigma_n"] - v["sigma"]) < 0.2 * v["sigma"]
         peak = float(h["stress_ratio"][held].max()) if held.any() else float("nan")
         return ({"critical": s["critical"], "peak": peak, "rows_off_sigma": float(1.0 - held.mean())}, {}, inertial,
-                particles(out))
+                particles(out, scene))
     if scene == "slump":
         s, *_ = slump_results.summarize(out)
-        return {"height_d50": s["height_d50"]}, {}, float("nan"), particles(out)
+        return {"height_d50": s["height_d50"]}, {}, float("nan"), particles(out, scene)
     if scene == "ground":
         p = epb_post.read_dump(out / "ground.dump")
         _, _, e, e_all = epb_post.planar_void_ratio_bands(p, 10)
-        return ({"void_ratio": e_all, "band_spread": float(max(abs(e - e_all)))}, {}, float("nan"), particles(out))
+        return ({"void_ratio": e_all, "band_spread": float(max(abs(e - e_all)))}, {}, float("nan"),
+                particles(out, scene))
     sc = epb_post.read_scene(out)
     dump = dict(tunnel_results.milestones(out))[milestone]
     xd, settle = tunnel_results.surface_settlement(epb_post.read_dump(dump), sc, milestone * sc["lambda"])
@@ -371,7 +373,7 @@ def main(argv=None):
         if a.fast_set:
             info["fast_set"] = int(fast)
         if a.scene == "ground":
-            info["steps"] = int(round(float(np.mean([total_steps(d) for d in run_dirs]))))
+            info["steps"] = int(round(float(np.mean([total_steps(d, a.scene) for d in run_dirs]))))
         if a.lever.startswith("sleep_"):
             info["asleep_share"] = round(float(np.mean([asleep_share(d) for d in run_dirs])), 3)
         rows.append((value, wall, m, inertial, curve_errors(curves, ref_curves) if curves else {}, info))

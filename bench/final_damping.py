@@ -33,11 +33,12 @@ import epb_post  # noqa: E402
 def run_ground(a, out, variables):
     out.mkdir(parents=True, exist_ok=True)
     v = {"scene": a.scene, "layers": a.layers, "out": out, "python": sys.executable, **variables}
-    cmd = epb_post.liggghts_command(a.exe, ROOT / "decks/ground/in.ground", v, out / "log.lammps", a.np)
+    log = epb_post.deck_log("in.ground", out)
+    cmd = epb_post.liggghts_command(a.exe, ROOT / "decks/ground/in.ground", v, log, a.np)
     t0 = time.time()
     p = subprocess.run(cmd, cwd=out, capture_output=True, text=True)
     if p.returncode != 0:
-        sys.exit(f"final_damping.py: the ground deck failed in {out} (exit {p.returncode}); see {out / 'log.lammps'}")
+        sys.exit(f"final_damping.py: the ground deck failed in {out} (exit {p.returncode}); see {log}")
     return time.time() - t0, p.stdout
 
 

@@ -33,7 +33,7 @@ def main(argv=None):
     cmd = epb_post.liggghts_command(a.exe, ROOT / "decks/tunnel/in.tunnel",
                                     {"scene": a.scene, "ground": a.ground.resolve(), "out": out,
                                      "milestones": f"{a.to:g}", "last_milestone": f"{a.to:g}",
-                                     "python": sys.executable, "progress": 0}, out / "log.lammps", a.np)
+                                     "python": sys.executable, "progress": 0}, out / "log.tunnel", a.np)
     t0 = time.time()
     p = subprocess.run(cmd, cwd=out, capture_output=True, text=True)
     wall = time.time() - t0

@@ -12,12 +12,12 @@ milestone=$(/usr/bin/python3 -c "print(0.3 + $advance)")
 mkdir -p "$out"; out=$(realpath "$out")
 for contact in stock fast; do
   d="$out/$contact"; mkdir -p "$d"
-  (cd "$d" && perf record -q -e cpu-clock -F 1000 -o "$d/perf.data" "$exe" -echo none -log "$d/log.liggghts" \
+  (cd "$d" && perf record -q -e cpu-clock -F 1000 -o "$d/perf.data" "$exe" -echo none -log "$d/log.tunnel" \
      -in "$here/decks/tunnel/in.tunnel" -var decks "$here/decks" -var scene "$scene" -var ground "$ground" \
      -var out "$d" -var milestones "$milestone" -var contact "$contact" -var python /usr/bin/python3 \
      -var progress 100000 > "$d/console.txt" 2>&1)
   echo "== $contact path: $(perf report -i "$d/perf.data" --stdio 2>/dev/null | grep -m1 '^# Samples')"
-  grep -E '^(Loop|Pair|Neigh|Comm|Output|Modify|Other) ' "$d/log.liggghts" | head -7
+  grep -E '^(Loop|Pair|Neigh|Comm|Output|Modify|Other) ' "$d/log.tunnel" | head -7
   perf report -i "$d/perf.data" --no-children --sort dso,symbol --stdio 2>/dev/null | grep -v '^#' | grep -v '^$' \
     | head -22 | cut -c1-140
 done

@@ -138,7 +138,7 @@ def main(argv=None):
     else:
         if not a.ladders:
             sys.exit("project_paper.py: --ladders is needed with --ranks or --peers")
-        logs = sorted(a.ladders.glob("tunnel_*_seed1/log.lammps"))
+        logs = sorted(a.ladders.glob("tunnel_*_seed1/log.tunnel"))
         logs = [f for f in logs if "ranks_2" not in str(f) and "rho_" not in str(f) and "kn_" not in str(f)]
         if not logs:
             sys.exit(f"project_paper.py: no tunnel ladder logs in {a.ladders} (bench/error_vs_time.py --scene tunnel)")

@@ -61,11 +61,11 @@ def main(argv=None):
             run.mkdir(parents=True, exist_ok=True)
             v = {"scene": a.scene, "ground": a.ground.resolve(), "out": run, "split": split, "mu_cond": 0.5,
                  "milestones": f"{a.face:g}", "last_milestone": f"{a.face:g}", "python": sys.executable}
-            cmd = epb_post.liggghts_command(a.exe, ROOT / "decks/tunnel/in.tunnel", v, run / "log.lammps", n)
+            cmd = epb_post.liggghts_command(a.exe, ROOT / "decks/tunnel/in.tunnel", v, run / "log.tunnel", n)
             p = subprocess.run(cmd, cwd=run, capture_output=True, text=True)
             if p.returncode != 0:
-                sys.exit(f"rank_shares.py: {n} ranks, split {split}: exit {p.returncode}; see {run / 'log.lammps'}")
-            grid, st = shares(run / "log.lammps")
+                sys.exit(f"rank_shares.py: {n} ranks, split {split}: exit {p.returncode}; see {run / 'log.tunnel'}")
+            grid, st = shares(run / "log.tunnel")
             ave, hi, lo = st["Nlocal"]
             rows.append((n, split, grid, f"{ave:.1f}", int(hi), int(lo), f"{hi / ave:.3f}",
                          f"{st['Nghost'][0] / ave:.3f}"))

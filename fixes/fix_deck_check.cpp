@@ -4,7 +4,7 @@
 // name neither the deck nor the user's input).
 //
 //   fix ID all deck_check DECK NAME VALUE [gt|ge|lt|le LIMIT] ... [integer yes|no] [hint TEXT]
-//   fix ID all deck_check DECK NAME WORD one_of WORD1|WORD2|...
+//   fix ID all deck_check DECK NAME WORD one_of WORD1|WORD2|... [hint TEXT]
 //   fix ID all deck_check DECK files STEP PATH ...
 
 #include "fix_deck_check.h"
@@ -63,15 +63,17 @@ FixDeckCheck::FixDeckCheck(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, a
   if (narg < 6 || (narg - 6) % 2 != 0)
     error->all(FLERR,
                "fix deck_check: usage: fix ID group deck_check DECK NAME VALUE [gt|ge|lt|le LIMIT] ... "
-               "[integer yes|no] [hint TEXT] | DECK NAME WORD one_of WORD1|WORD2...");
+               "[integer yes|no] [hint TEXT] | DECK NAME WORD one_of WORD1|WORD2... [hint TEXT]");
   const std::string where = std::string("deck ") + arg[3] + ": '" + arg[4] + "'";
   // hint TEXT: what to change, for a value the deck computed rather than read
   std::string hint;
   for (int i = 6; i < narg; i += 2)
     if (strcmp(arg[i], "hint") == 0) hint = std::string(": ") + arg[i + 1];
-  if (narg == 8 && strcmp(arg[6], "one_of") == 0) {
+  if (narg >= 8 && strcmp(arg[6], "one_of") == 0) {
+    if (narg != 8 && (narg != 10 || strcmp(arg[8], "hint") != 0))
+      error->all(FLERR, "fix deck_check: after one_of WORDS only 'hint TEXT' may follow");
     if (!is_one_of(arg[5], arg[7]))
-      error->all(FLERR, (where + " must be " + arg[7] + ", got '" + arg[5] + "'").c_str());
+      error->all(FLERR, (where + " must be " + arg[7] + ", got '" + arg[5] + "'" + hint).c_str());
     return;
   }
   double value = 0.0;

@@ -23,6 +23,13 @@ def mpi_prefix(np_):
     return ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(np_)]
 
 
+def deck_log(deck, out):
+    """The log a project deck writes into its output folder out (its log
+    command): log.tunnel for decks/tunnel/in.tunnel, log.ground, log.shear,
+    log.slump (a resumed ground leg's is log.ground_from_layerK)."""
+    return pathlib.Path(out) / ("log." + pathlib.Path(deck).name.removeprefix("in."))
+
+
 def liggghts_command(exe, deck, variables, log, np_=1, wrapper=()):
     """The command line that runs liggghts-epb (exe) on deck on np_ ranks,
     its log in log, with -var decks (the project's decks/) and -var NAME

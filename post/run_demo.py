@@ -71,7 +71,7 @@ def ground(a, run_dir):
     wall = liggghts(a.exe, ROOT / "decks/ground/in.ground", run_dir,
                     {"scene": a.scene, "out": out, "python": PY, "seed": a.seed,
                      **({"layers": a.layers} if a.layers else {})},
-                    np=a.np * a.side_by_side, log="log.ground")  # one job: all the cores the cases share
+                    np=a.np * a.side_by_side, log=out / "log.ground")  # one job: all the cores the cases share
     print(f"epb demo: ground took {wall:.0f} s")
     return out
 

@@ -1,10 +1,14 @@
 // liggghts-epb: the stock LIGGGHTS 3.8 engine plus the epb-dem fix styles.
-// Same command line as `liggghts` (the shape of LIGGGHTS's own main.cpp).
+// Same command line as `liggghts` (the shape of LIGGGHTS's own main.cpp),
+// but without -log it opens no log.liggghts: the project's decks write their
+// own log into their output folder (the log command), and LIGGGHTS would
+// open, and overwrite, ./log.liggghts before the deck's first line.
 
 #include <mpi.h>
 
 #include <cstdio>
 #include <cstring>
+#include <vector>
 
 #include <unistd.h>
 
@@ -25,7 +29,7 @@ namespace {
 // after static destructors have run
 LAMMPS_NS::LAMMPS *g_lmp = nullptr;
 int g_rank = 0;
-const char *g_log_path = "log.liggghts";  // -log; rank 0 alone holds it open
+const char *g_log_path = "none";          // -log; rank 0 alone holds it open
 char g_line[4096], g_error[4096];         // screen line being written, last ERROR line
 size_t g_len = 0;
 
@@ -86,6 +90,7 @@ int main(int argc, char **argv) {
   int me = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &me);
   g_rank = me;
+  bool log_given = false;
   for (int i = 1; i < argc; i++) {
     // LAMMPS prints its stock style lists for -h and exits inside its
     // constructor, so the project's list goes out first.
@@ -93,10 +98,21 @@ int main(int argc, char **argv) {
       epb::print_project_fixes(stdout);
       fflush(stdout);
     }
-    if ((strcmp(argv[i], "-log") == 0 || strcmp(argv[i], "-l") == 0) && i + 1 < argc) g_log_path = argv[i + 1];
+    if ((strcmp(argv[i], "-log") == 0 || strcmp(argv[i], "-l") == 0) && i + 1 < argc) {
+      g_log_path = argv[i + 1];
+      log_given = true;
+    }
   }
+  // no -log: -log none (the deck's own log command opens its log)
+  std::vector<char *> args(argv, argv + argc);
+  static char log_flag[] = "-log", log_none[] = "none";
+  if (!log_given) {
+    args.push_back(log_flag);
+    args.push_back(log_none);
+  }
+  args.push_back(nullptr);
 
-  auto *lmp = new LAMMPS_NS::LAMMPS(argc, argv, MPI_COMM_WORLD);
+  auto *lmp = new LAMMPS_NS::LAMMPS(static_cast<int>(args.size()) - 1, args.data(), MPI_COMM_WORLD);
   g_lmp = lmp;
   FILE *tee = nullptr;
   if (lmp->screen == stdout) {

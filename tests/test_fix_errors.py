@@ -5,10 +5,11 @@ names the fix (or deck), the argument and the value, with no crash and no
 hang.  Cases are generated from tables of keywords (variables) and their
 kinds, so every keyword meets every fault of its kind."""
 
+import re
 import subprocess
 import sys
 
-from epb_testlib import MESHES, ROOT, check, engine, main_np, run, workdir
+from epb_testlib import DECKS, EXE, MESHES, ROOT, check, engine, epb_post, main_np, run, workdir
 
 NP = main_np()
 DECK = ROOT / "tests/decks/bad_fix.in"
@@ -102,6 +103,11 @@ DECK_CHECK_CASES = [
     ("fix c all deck_check tunnel n 2 ge 1 integer yes", None),
     ("fix c all deck_check tunnel n 2.5 integer yes", "deck tunnel: 'n' must be an integer, got '2.5'"),
     ("fix c all deck_check tunnel n 2 integer maybe", "fix deck_check: 'integer' must be yes|no, got 'maybe'"),
+    ("fix c all deck_check tunnel w b one_of a|b", None),
+    ("fix c all deck_check tunnel w c one_of a|b", "deck tunnel: 'w' must be a|b, got 'c'"),
+    ("fix c all deck_check tunnel w c one_of a|b hint 'from a file'",
+     "deck tunnel: 'w' must be a|b, got 'c': from a file"),
+    ("fix c all deck_check tunnel w a one_of a|b integer yes", "fix deck_check: after one_of WORDS only 'hint TEXT'"),
 ]
 
 # a fix line and a second one after it (postlude): (style, line, postlude, expected message)
@@ -149,6 +155,22 @@ DECKS_VARS = {
                        "shear_rate": "pos", "shear_strain": "pos", "gain": "pos", "settle_max": "int1"},
 }
 DECK_FAULTS = {"pos": ["-1", "0", "abc", "nan"], "nonneg": ["-1", "abc"], "int1": ["0", "2.5", "abc"]}
+
+# choices that name an include file: the words a deck accepts are the files
+# there are (model_damping.in is no model: the model's damping, applied by
+# every deck), so a file added without its word, or a word without its file,
+# fails here
+MODELS = "|".join(sorted(f.stem.removeprefix("model_") for f in (DECKS / "common").glob("model_*.in")
+                         if f.stem != "model_damping"))
+GENERATIONS = "|".join(sorted(f.stem.removeprefix("generation_") for f in (DECKS / "ground").glob("generation_*.in")))
+# (deck, -var values, the one ERROR line expected, without its source location)
+WORD_CASES = [
+    ("ground/in.ground", {"generation": "bogus"},
+     f"ERROR: deck ground: 'generation' must be {GENERATIONS}, got 'bogus'"),
+    ("ground/in.ground", {"model": "bogus"}, f"ERROR: deck material: 'model' must be {MODELS}, got 'bogus'"),
+    ("shear/in.shear", {"model": "bogus"}, f"ERROR: deck material: 'model' must be {MODELS}, got 'bogus'"),
+    ("slump/in.slump", {"model": "damping"}, f"ERROR: deck material: 'model' must be {MODELS}, got 'damping'"),
+]
 
 
 def deck_cases():
@@ -209,6 +231,62 @@ def deck_check_cases():
     return failures
 
 
+def source_stripped(line):
+    """An ERROR line without the source location LIGGGHTS appends, ' (file.cpp:N)'."""
+    return re.sub(r" \([^()]*:\d+\)$", "", line)
+
+
+def word_cases():
+    """A choice that names a file (model, generation) refused in one line
+    naming the deck, the variable, the value and the words there are;
+    returns the failures."""
+    failures = []
+    for deck, variables, want in WORD_CASES:
+        out = workdir("bad_word")
+        rc, text = run(ROOT / "decks" / deck, dict(variables, out=out, python=sys.executable), np=NP, cwd=out,
+                       timeout=60, expect_ok=False)
+        errors = [source_stripped(l) for l in text.splitlines() if l.startswith("ERROR")]
+        if rc == 0 or errors != [want] or "Cannot open input script" in text:
+            failures.append(f"[{deck} {variables}] expected rc != 0 and the one line '{want}', got rc {rc}: {errors}")
+    return failures
+
+
+# each deck's own log (its log command), written into its out folder on a
+# run that names no -log, with the line the run stopped at; none in the
+# working folder: (deck, -var values that stop it, its log's name)
+DECK_LOGS = [
+    ("tunnel/in.tunnel", {"ground": "nonexistent"}, "log.tunnel"),
+    ("ground/in.ground", {"kn": "-1"}, "log.ground"),
+    ("ground/in.ground", {"resume_layer": "1", "stop_layer": "2", "layers": "2"}, "log.ground_from_layer1"),
+    ("shear/in.shear", {"kn": "-1"}, "log.shear"),
+    ("slump/in.slump", {"kn": "-1"}, "log.slump"),
+]
+
+
+def deck_logs():
+    """Every deck run with no -log (as the README's manual lines) writes its
+    log into its out folder and no log.liggghts where it runs; returns the
+    failures."""
+    failures = []
+    for deck, variables, name in DECK_LOGS:
+        cwd = workdir("deck_log")
+        cmd = epb_post.mpi_prefix(NP) + [EXE, "-echo", "none", "-in", str(DECKS / deck), "-var", "decks", str(DECKS),
+                                         "-var", "out", "out", "-var", "python", sys.executable]
+        for k, v in variables.items():
+            cmd += ["-var", k, v]
+        p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, errors="replace", timeout=60)
+        errors = [l for l in p.stdout.splitlines() if l.startswith("ERROR")]
+        log = cwd / "out" / name
+        logged = log.read_text(errors="replace").splitlines() if log.exists() else []
+        stray = sorted(f.name for f in cwd.iterdir() if f.name.startswith("log."))
+        if p.returncode == 0 or not errors or errors[0] not in logged or stray:
+            failures.append(f"[{deck} {variables}, no -log] expected rc != 0, out/{name} holding the ERROR line and no "
+                            f"log file in the working folder; got rc {p.returncode}, "
+                            f"{'out/' + name if log.exists() else 'no out/' + name}, ERROR {errors[:1]}, "
+                            f"there: {stray}")
+    return failures
+
+
 def last_line(text):
     lines = [l for l in text.splitlines() if l.strip()]
     return lines[-1] if lines else "(nothing)"
@@ -232,7 +310,8 @@ def abort_output():
         check(p.returncode != 0, f"exit status ({what})", "!= 0", p.returncode)
         got = last_line(p.stdout)
         check(got.startswith("ERROR") and want in got, f"last line of stdout ({what})", f"the ERROR line ({want})", got)
-        log = out / "log.lammps"
+        # a project deck writes its own log into its out folder (its log command)
+        log = out / ("log.tunnel" if deck.name == "in.tunnel" else "log.lammps")
         got_log = last_line(log.read_text(errors="replace")) if log.exists() else "(no log file)"
         check(got_log == got, f"last line of the log file ({what})", got, got_log)
 
@@ -279,8 +358,8 @@ def main():
         if rc == 0 or not errors or not got.startswith(f"ERROR: {expected}") or "Segmentation" in text:
             failures.append(f"[{line}] expected rc != 0 and 'ERROR: {expected}', got rc {rc}: {got}")
     n_fix = n
-    failures += deck_check_cases() + order_cases()
-    n += len(DECK_CHECK_CASES) + len(ORDER_FAULTS)
+    failures += deck_check_cases() + order_cases() + word_cases() + deck_logs()
+    n += len(DECK_CHECK_CASES) + len(ORDER_FAULTS) + len(WORD_CASES) + len(DECK_LOGS)
     for deck, var, value in deck_cases():
         n += 1
         out = workdir("bad_deck")

@@ -21,7 +21,9 @@
   extend      a case finished at 0.45 m and driven on to 0.6 m keeps its
               tunnel lined back to the launch (no soil inside the lining)
   refusals    milestones beyond last_milestone or out of order, a point
-              outside the ground, a refused mesh script: one-line errors
+              outside the ground, a refused mesh script, a ground of another
+              scene (by its ground_info.csv; without one, by its width):
+              one-line errors
   lining      with machine friction, a moving lining drags the soil over it
               forward; a still one (lining still) leaves that soil behind
 
@@ -29,6 +31,7 @@
 """
 import math
 import pathlib
+import re
 import shutil
 import sys
 import xml.etree.ElementTree as ET
@@ -302,20 +305,54 @@ def refusals():
               "puts the invert below the base")]
     for extra, want, before in cases:
         out = workdir("tunnel_refused")
-        rc, text = run(DECKS / "tunnel/in.tunnel", dict(CASE, out=out, **extra), np=NP, cwd=out, timeout=120,
-                       expect_ok=False)
-        lines = text.splitlines()
-        errors = [k for k, l in enumerate(lines) if l.startswith("ERROR")]
-        got = lines[errors[0]] if errors else f"(no ERROR line; rc {rc})"
-        check(rc != 0 and got.startswith("ERROR: " + want), f"first error with {extra}", f"'ERROR: {want}...'", got)
-        if before:
-            # (the script writes it to stderr)
-            said = any(before in l for l in lines)
-            check(said, f"the script's own refusal in the output ({extra})", f"a line with '{before}'",
-                  "there" if said else "none")
-        dumps = sorted(p.name for p in out.glob("field_*.dump"))
-        check(not dumps, f"field dumps written ({extra})", "none", dumps)
+        refused(out, extra, want, before)
+    ground_of_another_scene()
     old_restart_refused()
+
+
+def refused(out, extra, want, before, exact=False):
+    """The tunnel deck with extra stops at its first ERROR line, want (with
+    exact, the whole line but its source location), and writes no fields."""
+    rc, text = run(DECKS / "tunnel/in.tunnel", dict(CASE, out=out, **extra), np=NP, cwd=out, timeout=120,
+                   expect_ok=False)
+    lines = text.splitlines()
+    errors = [k for k, l in enumerate(lines) if l.startswith("ERROR")]
+    got = lines[errors[0]] if errors else f"(no ERROR line; rc {rc})"
+    if exact:
+        got = re.sub(r" \([^()]*:\d+\)$", "", got)
+        check(rc != 0 and got == "ERROR: " + want and len(errors) == 1, f"the one error with {extra}",
+              f"'ERROR: {want}'", got if len(errors) == 1 else f"{len(errors)} ERROR lines")
+    else:
+        check(rc != 0 and got.startswith("ERROR: " + want), f"first error with {extra}", f"'ERROR: {want}...'",
+              got)
+    if before:
+        # (the script writes it to stderr)
+        said = any(before in l for l in lines)
+        check(said, f"the script's own refusal in the output ({extra})", f"a line with '{before}'",
+              "there" if said else "none")
+    dumps = sorted(p.name for p in out.glob("field_*.dump"))
+    check(not dumps, f"field dumps written ({extra})", "none", dumps)
+
+
+def ground_of_another_scene():
+    """A ground made for another scene is refused before anything is built,
+    naming both scenes and the ground (its ground_info.csv); a ground folder
+    without ground_info.csv (older grounds) is checked by its width alone:
+    refused for another scene, run for its own."""
+    out = workdir("tunnel_other_scene")
+    want = (f"deck tunnel: 'scene' must be tiny, got 'small': the ground {GROUND} was made for scene tiny (its "
+            "ground_info.csv): run with -var scene tiny, or make a ground for this scene")
+    refused(out, {"scene": "small"}, want, None, exact=True)
+    meshes = sorted(p.name for p in out.glob("machine/*.stl"))
+    check(not meshes, "machine meshes drawn for a ground of another scene", "none", meshes)
+    bare = workdir("ground_without_info")
+    shutil.copy(GROUND / "ground.restart", bare / "ground.restart")
+    want = ("deck tunnel: 'width' must be <= 0.48000000048, got '1': the ground's box (its restart) ends at another "
+            "x: a ground made for another scene or width")
+    refused(workdir("tunnel_other_width"), {"scene": "small", "ground": bare}, want, None, exact=True)
+    out, _ = drive(ground=bare, milestones=[0.45], last_milestone=0.45)
+    check((out / "field_0.45.dump").exists(), "a tiny run on the tiny ground without ground_info.csv",
+          "field_0.45.dump written", "written" if (out / "field_0.45.dump").exists() else "none")
 
 
 def old_restart_refused():
