@@ -48,11 +48,14 @@ if(EPB_SANITIZE)
   target_link_options(liggghts-epb PRIVATE -fsanitize=address,undefined)
 endif()
 
-# Each fix compiled as a plain source of a LIGGGHTS src/ tree would be:
-# against the LIGGGHTS headers alone, no project driver.
-add_library(epb_intree_check OBJECT EXCLUDE_FROM_ALL ${EPB_FIX_SOURCES})
-target_include_directories(epb_intree_check PRIVATE ${CMAKE_SOURCE_DIR}/fixes ${LIGGGHTS_INCLUDE_DIR} ${EPB_GEN_DIR})
-target_link_libraries(epb_intree_check PRIVATE MPI::MPI_CXX)
+# The files doc/in_tree_build.md lists, copied into a LIGGGHTS-style src/
+# folder and compiled there against the LIGGGHTS headers alone, no project
+# include path, no project driver (tests/test_in_tree.py; test
+# fixes_compile_in_tree).
+set(EPB_INTREE_COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/test_in_tree.py
+    --work ${CMAKE_BINARY_DIR}/intree --cxx ${MPI_CXX_COMPILER} --liggghts-include ${LIGGGHTS_INCLUDE_DIR}
+    --generated ${EPB_GEN_DIR})
+add_custom_target(epb_intree_check COMMAND ${EPB_INTREE_COMMAND} VERBATIM)
 
 enable_testing()
 add_subdirectory(tests)

@@ -43,9 +43,9 @@ epb_test(stability_energy_np1 test_stability.py 1 600 energy)
 epb_test(stability_energy_np2 test_stability.py 2 600 energy)
 epb_test(extreme_slump_np1 test_extreme.py 1 600 slump)
 
-# The fixes compile as plain sources of a LIGGGHTS src/ tree would.
-add_test(NAME fixes_compile_in_tree
-         COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target epb_intree_check)
+# The files doc/in_tree_build.md lists, copied alone into a LIGGGHTS-style
+# src/ folder, compile there against the LIGGGHTS headers alone.
+add_test(NAME fixes_compile_in_tree COMMAND ${EPB_INTREE_COMMAND})
 set_tests_properties(fixes_compile_in_tree PROPERTIES TIMEOUT 600)
 
 # ./epb: an unknown word named in one line on stderr, then the usage, exit 2.
