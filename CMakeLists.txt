@@ -42,6 +42,9 @@ target_include_directories(liggghts-epb PRIVATE ${CMAKE_SOURCE_DIR}/fixes ${CMAK
                                                ${LIGGGHTS_INCLUDE_DIR} ${EPB_GEN_DIR})
 target_link_libraries(liggghts-epb PRIVATE ${LIGGGHTS_LIBRARY} MPI::MPI_CXX)
 target_compile_options(liggghts-epb PRIVATE -Wall -Wextra -Wno-unused-parameter)
+# error lines name the project's sources relative to the repository root
+# (fixes/epb_args.h:26), not by the build machine's absolute path
+target_compile_options(liggghts-epb PRIVATE -fmacro-prefix-map=${CMAKE_SOURCE_DIR}/=)
 if(EPB_SANITIZE)
   target_compile_options(liggghts-epb PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all
                                               -fno-omit-frame-pointer)

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The fast contact path against the stock one, side by side in one
-invocation (a benchmark, not a test: it reports what this machine did).
+invocation (a benchmark, not a test: it reports what the machine it runs on did).
 
 Scenes, each on the stock path (-var contact stock: LIGGGHTS's pair gran and
 mesh container walls) and the fast path (the decks' default: pair

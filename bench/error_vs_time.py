@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Error against run time (issue 6): runs a scene at a ladder of settings of
+"""Error against run time: runs a scene at a ladder of settings of
 one lever and reports, per setting, the wall time and the error against the
 reference run (the first setting of the ladder, the finest), as CSV,
 Markdown and a PNG (error against wall time).  A benchmark, not a test: the

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""What the project's tunnel fixes cost per step (issue 6, item 4): runs the
+"""What the project's tunnel fixes cost per step: runs the
 tunnel deck on a ground and compares the time spent inside fix
 tunnel_advance, chamber_delete and region_friction (their own-time vector
 elements, the slowest rank) with the total loop time of the runs, and prints

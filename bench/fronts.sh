@@ -1,6 +1,6 @@
 #!/bin/sh
 # Every committed error-against-run-time front, the side-by-side throughput
-# and the paper-scale projection, in one go (issue 6):
+# and the paper-scale projection, in one go:
 #   sh bench/fronts.sh [OUT]          (default runs/bench; about 2.5 h on 2 cores)
 # Needs build/liggghts-epb and the tiny test ground (ctest -R ground_tiny, or
 # ./epb test, writes build/test_ground).  A lever without --values runs its

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Projected wall time of the paper-scale study (issue 6, item 5), from
+"""Projected wall time of the paper-scale study, from
 measured rates only: the tunnel scene's particle-steps per second and per
 rank (the loop times in the logs of a bench/error_vs_time.py tunnel ladder,
 start-up excluded) and the 1 -> 2 rank efficiency: from the tunnel scene's

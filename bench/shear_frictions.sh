@@ -1,6 +1,6 @@
 #!/bin/sh
 # Four-friction simple shear at 720 discs (0.3 x 0.1 m), dt_frac 0.05, 25 %
-# strain, 3 packings each (issue 3; doc/results.md, doc/results/calibration/shear720/).
+# strain, 3 packings each (the calibration at a larger specimen; doc/results.md, doc/results/calibration/shear720/).
 # About 12 runs x 1-3 min on one core.
 set -e
 cd "$(dirname "$0")/.."

@@ -38,7 +38,7 @@ epb_test(contact_path_ground_walls_np2 test_contact_path.py 2 600 ground_walls)
 epb_test(contact_path_errors_np1 test_contact_path.py 1 300 errors)
 epb_test(contact_path_errors_np2 test_contact_path.py 2 300 errors)
 
-# Stability suite (issue 7): closed elastic system, stiff springs, extremes.
+# Stability suite: closed elastic system, stiff springs, extremes.
 epb_test(stability_energy_np1 test_stability.py 1 600 energy)
 epb_test(stability_energy_np2 test_stability.py 2 600 energy)
 epb_test(extreme_slump_np1 test_extreme.py 1 600 slump)
@@ -51,6 +51,11 @@ set_tests_properties(fixes_compile_in_tree PROPERTIES TIMEOUT 600)
 # ./epb: an unknown word named in one line on stderr, then the usage, exit 2.
 add_test(NAME epb_script_usage COMMAND ${EPB_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_epb_script.py)
 set_tests_properties(epb_script_usage PROPERTIES TIMEOUT 60)
+
+# Tracked text (and .xz logs) free of the build machine's absolute paths
+# and of talk of the project's working history (tests/test_tracked_text.py).
+add_test(NAME tracked_text_clean COMMAND ${EPB_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_tracked_text.py)
+set_tests_properties(tracked_text_clean PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 
 # liggghts-epb -h lists the project's styles beside the stock ones.
 add_test(NAME help_lists_project_fixes COMMAND $<TARGET_FILE:liggghts-epb> -h)

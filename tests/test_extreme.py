@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Extreme cases (issue 7, item 2): each runs with its physical outcome
+"""Extreme cases: each runs with its physical outcome
 checked, or is refused with a one-line error naming the deck or fix, the
 argument and the value.
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""The project's code under AddressSanitizer and UndefinedBehaviorSanitizer
-(issue 7, item 5): builds liggghts-epb with -DEPB_SANITIZE=ON (every project
+"""The project's code under AddressSanitizer and UndefinedBehaviorSanitizer:
+builds liggghts-epb with -DEPB_SANITIZE=ON (every project
 source instrumented; Debian's libliggghts is not) and runs the small test
 decks on it: slab mapping, conditioning zone, the tiny tunnel drive, the
 slump extremes, unfix of the machine and its meshes in both orders.  Any sanitizer report ends the run with a non-zero exit,

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Numerical stability on stiff cases (issue 7, item 1), on the real engine:
+"""Numerical stability on stiff cases, on the real engine:
 
   energy  a closed elastic system (tests/decks/elastic_gas.in: no friction, no
           damping, no walls, no gravity) at kn x1, x10 and x100 of Table 1:

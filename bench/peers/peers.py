@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Side-by-side throughput (issue 6, item 6): the identical quasi-2D scene
+"""Side-by-side throughput: the identical quasi-2D scene
 in liggghts-epb, stock liggghts, LAMMPS (GRANULAR) and Yade: the same discs,
 the same linear spring-dashpot contact with friction 0.5, the same time step
 and skin, one rank/thread each; and liggghts-epb and LAMMPS on 1 and 2
