@@ -42,17 +42,23 @@ target_include_directories(liggghts-epb PRIVATE ${CMAKE_SOURCE_DIR}/fixes ${CMAK
                                                ${LIGGGHTS_INCLUDE_DIR} ${EPB_GEN_DIR})
 target_link_libraries(liggghts-epb PRIVATE ${LIGGGHTS_LIBRARY} MPI::MPI_CXX)
 target_compile_options(liggghts-epb PRIVATE -Wall -Wextra -Wno-unused-parameter)
+# error lines name the project's sources relative to the repository root
+# (fixes/epb_args.h:26), not by the build machine's absolute path
+target_compile_options(liggghts-epb PRIVATE -fmacro-prefix-map=${CMAKE_SOURCE_DIR}/=)
 if(EPB_SANITIZE)
   target_compile_options(liggghts-epb PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all
                                               -fno-omit-frame-pointer)
   target_link_options(liggghts-epb PRIVATE -fsanitize=address,undefined)
 endif()
 
-# Each fix compiled as a plain source of a LIGGGHTS src/ tree would be:
-# against the LIGGGHTS headers alone, no project driver.
-add_library(epb_intree_check OBJECT EXCLUDE_FROM_ALL ${EPB_FIX_SOURCES})
-target_include_directories(epb_intree_check PRIVATE ${CMAKE_SOURCE_DIR}/fixes ${LIGGGHTS_INCLUDE_DIR} ${EPB_GEN_DIR})
-target_link_libraries(epb_intree_check PRIVATE MPI::MPI_CXX)
+# The files doc/in_tree_build.md lists, copied into a LIGGGHTS-style src/
+# folder and compiled there against the LIGGGHTS headers alone, no project
+# include path, no project driver (tests/test_in_tree.py; test
+# fixes_compile_in_tree).
+set(EPB_INTREE_COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/test_in_tree.py
+    --work ${CMAKE_BINARY_DIR}/intree --cxx ${MPI_CXX_COMPILER} --liggghts-include ${LIGGGHTS_INCLUDE_DIR}
+    --generated ${EPB_GEN_DIR})
+add_custom_target(epb_intree_check COMMAND ${EPB_INTREE_COMMAND} VERBATIM)
 
 enable_testing()
 add_subdirectory(tests)

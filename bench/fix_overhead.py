@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""What the project's tunnel fixes cost per step (issue 6, item 4): runs the
+"""What the project's tunnel fixes cost per step: runs the
 tunnel deck on a ground and compares the time spent inside fix
 tunnel_advance, chamber_delete and region_friction (their own-time vector
 elements, the slowest rank) with the total loop time of the runs, and prints
@@ -33,7 +33,7 @@ def main(argv=None):
     cmd = epb_post.liggghts_command(a.exe, ROOT / "decks/tunnel/in.tunnel",
                                     {"scene": a.scene, "ground": a.ground.resolve(), "out": out,
                                      "milestones": f"{a.to:g}", "last_milestone": f"{a.to:g}",
-                                     "python": sys.executable, "progress": 0}, out / "log.lammps", a.np)
+                                     "python": sys.executable, "progress": 0}, out / "log.tunnel", a.np)
     t0 = time.time()
     p = subprocess.run(cmd, cwd=out, capture_output=True, text=True)
     wall = time.time() - t0

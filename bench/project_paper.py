@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Projected wall time of the paper-scale study (issue 6, item 5), from
+"""Projected wall time of the paper-scale study, from
 measured rates only: the tunnel scene's particle-steps per second and per
 rank (the loop times in the logs of a bench/error_vs_time.py tunnel ladder,
 start-up excluded) and the 1 -> 2 rank efficiency: from the tunnel scene's
@@ -138,7 +138,7 @@ def main(argv=None):
     else:
         if not a.ladders:
             sys.exit("project_paper.py: --ladders is needed with --ranks or --peers")
-        logs = sorted(a.ladders.glob("tunnel_*_seed1/log.lammps"))
+        logs = sorted(a.ladders.glob("tunnel_*_seed1/log.tunnel"))
         logs = [f for f in logs if "ranks_2" not in str(f) and "rho_" not in str(f) and "kn_" not in str(f)]
         if not logs:
             sys.exit(f"project_paper.py: no tunnel ladder logs in {a.ladders} (bench/error_vs_time.py --scene tunnel)")
