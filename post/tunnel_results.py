@@ -181,7 +181,7 @@ def forces(c, sc, ms, out, lab, plt):
     x1, z1, x2, z2, fx, fz = (c[k] for k in ("x1", "z1", "x2", "z2", "fx", "fz"))
     if len(x1) == 0:
         return
-    epb_vtk.write_force_chains(out.with_suffix(".vtp"), x1, z1, x2, z2, fx, fz)
+    epb_vtk.write_force_chains(out.with_suffix(".vtp"), c, sc["lambda"])
     f = np.hypot(fx, fz)
     face, zc, D = face_of(sc, ms), sc["axis_z"], sc["diameter"]
     sel = (np.abs(0.5 * (x1 + x2) - face) < 2 * D) & (np.abs(0.5 * (z1 + z2) - zc) < 2 * D)

@@ -78,6 +78,11 @@ endfunction()
 epb_ground_tests(tunnel test_tunnel.py invariants:1 invariants:2 ranks:1 split:2 restart:1 restart:2 restart_pressure:1
                  pressure:1 pressure:2 extend:1 extend:2 lining:1 lining:2 refusals:1)
 epb_ground_tests(contact_path test_contact_path.py tunnel:1 tunnel:2 walls:1)
+# what a researcher opens: the VTK series read by VTK and by ParaView itself
+# (vtk_series_np1), tunnel_results.py's milestone refusal and plots
+# (tunnel_results_np1)
+epb_ground_tests(vtk test_post_outputs.py series:1)
+epb_ground_tests(tunnel test_post_outputs.py results:1)
 # a tiny ground straight and in two legs
 epb_test(ground_legs_np1 test_ground.py 1 600 legs)
 epb_test(ground_legs_np2 test_ground.py 2 600 legs)

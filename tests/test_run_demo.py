@@ -92,12 +92,13 @@ def main():
     for name in ("settlement_all.png", "points_vertical.png", "ground_profile.png"):
         check((plots / name).exists(), f"plot {name}", "written", "yes" if (plots / name).exists() else "missing")
     # the force chains as VTK lines, read back by VTK: one cell per contact
-    # of the milestone's contacts dump, the same forces
+    # of the milestone's contacts dump, the same forces in prototype units
+    # (model N / lambda, per m of slab)
     chains = epb_vtk.read_vtk(plots / "forces_mu0.5.vtp")
     c = epb_post.read_contacts(case_dir(runs, "0.5") / "contacts_0.4.dump")
     check(chains["cells"] == len(c["x1"]), "force chain cells in forces_mu0.5.vtp",
           f"{len(c['x1'])} (the contacts dump)", chains["cells"])
-    f = np.hypot(c["fx"], c["fz"])
+    f = np.hypot(c["fx"], c["fz"]) / epb_post.read_scene(case_dir(runs, "0.5"))["lambda"]
     err = float(np.max(np.abs(np.sort(chains["cell_data"]["force"]) - np.sort(f)))) / float(f.max())
     check(err <= 1e-12, "largest force difference, VTK against the dump / largest force", "<= 1e-12", f"{err:.2g}")
 

@@ -123,9 +123,9 @@ def tunnel():
     asleep_ids = set(p["id"][asleep].astype(int).tolist())
     check(watched and not watched & asleep_ids, f"discs of the observation circles asleep at 0.6 m (of {len(watched)})",
           "none", sorted(watched & asleep_ids)[:5])
-    vtk = epb_vtk.read_vtk(out / "vtk/particles_0.6.vtk")["point_data"]
-    in_vtk = int((vtk["asleep_atom"] == 1.0).sum()) if "asleep_atom" in vtk else None
-    check(in_vtk == int(asleep.sum()), "sleepers in vtk/particles_0.6.vtk (array asleep_atom, read by VTK)",
+    vtk = epb_vtk.read_vtk(out / "vtk/particles_0.6.vtp")["point_data"]
+    in_vtk = int((vtk["asleep"] == 1).sum()) if "asleep" in vtk else None
+    check(in_vtk == int(asleep.sum()), "sleepers in vtk/particles_0.6.vtp (array asleep, read by VTK)",
           int(asleep.sum()), in_vtk)
 
     off = drive("sleep_off", sleep="off")

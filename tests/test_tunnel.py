@@ -5,8 +5,9 @@
               bookkeeping (present + removed = initial) at every history row;
               removed area within one particle of the imported area; no
               particle centre inside the lining behind the bulkhead; the
-              particles' VTK file, read by VTK, equals the text dump; the
-              .pvd collections list every milestone's files
+              particles' VTK file, read by VTK, equals the text dump
+              (prototype metres); the .pvd collections list every
+              milestone's files
   ranks       1 and 2 ranks: particle counts within 3 at every row, exact
               bookkeeping on both, displacement histories within 0.1 d50
   split       the same for 2 and 4 ranks split by fix rank_split (-var split
@@ -93,9 +94,10 @@ def invariants():
 
 
 def pvd_lists_milestones(out, milestones):
-    """vtk/particles.pvd and vtk/machine.pvd list one file per milestone, at
-    the face position as time, and VTK reads every file they list."""
-    for stem in ("particles", "machine"):
+    """vtk/particles.pvd, vtk/machine.pvd and vtk/forces.pvd list one file
+    per milestone, at the face position as time, and VTK reads every file
+    they list (tests/test_post_outputs.py opens them in ParaView)."""
+    for stem in ("particles", "machine", "forces"):
         sets = ET.parse(out / f"vtk/{stem}.pvd").getroot().findall("./Collection/DataSet")
         times = [float(d.get("timestep")) for d in sets]
         check(times == [float(m) for m in milestones], f"times in vtk/{stem}.pvd", milestones, times)
@@ -215,28 +217,32 @@ def restart(**servo):
 
 
 def machine_points(path):
-    """The node x and z of a LIGGGHTS mesh/vtk dump, read by VTK itself."""
+    """The node x and z [prototype m] of a machine_<m>.vtp (post/write_pvd.py),
+    read by VTK itself."""
     pts = epb_vtk.read_vtk(path)["points"]
     return pts[:, 0], pts[:, 2]
 
 
 def vtk_matches_dump(out, milestone):
     """The particles' VTK file, read by VTK (as pyvista and ParaView read it),
-    holds the same discs, positions and displacements as the text dump."""
-    v = epb_vtk.read_vtk(out / f"vtk/particles_{milestone}.vtk")
+    holds the same discs, positions and displacements as the text dump, in
+    prototype metres (model / lambda)."""
+    v = epb_vtk.read_vtk(out / f"vtk/particles_{milestone}.vtp")
     p = epb_post.read_dump(out / f"field_{milestone}.dump")
-    check(len(v["points"]) == len(p["id"]), f"discs in particles_{milestone}.vtk (read by VTK)",
+    lam = epb_post.read_scene(out)["lambda"]
+    check(len(v["points"]) == len(p["id"]), f"discs in particles_{milestone}.vtp (read by VTK)",
           f"{len(p['id'])} as the dump", len(v["points"]))
     order = np.argsort(v["point_data"]["id"])
     same = np.array_equal(v["point_data"]["id"][order], p["id"])
     check(same, "disc ids in the VTK file", "the dump's", "same" if same else "differ")
-    # the text dump prints 6 significant digits (0.5e-6 m at 1 m), the VTK
-    # file float32 (0.06e-6 m at 1 m): 5e-6 m leaves margin, far below a disc
-    worst = max(float(np.max(np.abs(v["points"][order, 0] - p["x"]))),
-                float(np.max(np.abs(v["points"][order, 2] - p["z"]))),
-                float(np.max(np.abs(v["point_data"]["ux"][order] - p["v_ux"]))),
-                float(np.max(np.abs(v["point_data"]["uz"][order] - p["v_uz"]))))
-    check(worst <= 5e-6, "largest |VTK - dump| over x, z, ux, uz [m]", "<= 5e-6 (print precision)", f"{worst:.2g}")
+    # written from the dump's numbers in double precision
+    u = v["point_data"]["displacement"][order]
+    worst = max(float(np.max(np.abs(v["points"][order, 0] - p["x"] / lam))),
+                float(np.max(np.abs(v["points"][order, 2] - p["z"] / lam))),
+                float(np.max(np.abs(u[:, 0] - p["v_ux"] / lam))),
+                float(np.max(np.abs(u[:, 2] - p["v_uz"] / lam))))
+    check(worst <= 1e-12, "largest |VTK - dump / lambda| over x, z, ux, uz [prototype m]", "<= 1e-12",
+          f"{worst:.2g}")
 
 
 def extend():
@@ -254,7 +260,7 @@ def extend():
     face = thermo_blocks(text)[-1]["tbm"][-1]
     check(abs(face - 0.6 * s["lambda"]) <= 1e-12, "face after the extension [m]", f"{0.6 * s['lambda']:.9g}",
           f"{face:.12g}")
-    x, _ = machine_points(short / "vtk/machine_0.6.vtk")
+    x, _ = machine_points(short / "vtk/machine_0.6.vtp")
     check(min(x) <= 0.0, "rear end of the lining at face 0.6 m [m] (the launch is x = 0)", "<= 0", f"{min(x):.4g}")
     p = epb_post.read_dump(short / "field_0.6.dump")
     inside = (p["x"] < face - s["chamber"]) & (abs(p["z"] - s["axis_z"]) < s["diameter"] / 2)
