@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """Simple shear results (decks/shear/in.shear), in the form of the paper's
 Fig. 1: (a) grading, (b) stress ratio and (c) vertical displacement against
-shear displacement, one curve per friction.
+shear displacement, one curve per particle friction (the frictions the
+tunnel cases give the conditioned soil).  The element test has no scene
+scaling: its lengths are the specimen's own (mm); vertical displacement is
+positive for dilation (the top platen rising).
 
   shear_results.py runs/shear_mu0.5 runs/shear_mu0.3 ... --out PLOTS
 """
@@ -53,8 +56,8 @@ def main(argv=None):
     for run in a.runs:
         mu = epb_post.friction_of(run) or run.name
         s, h = summarize(run)
-        sa.plot(h["shear_displacement"] * 1e3, h["stress_ratio"], label=f"mu={mu}")
-        va.plot(h["shear_displacement"] * 1e3, h["vertical_displacement"] * 1e3, label=f"mu={mu}")
+        sa.plot(h["shear_displacement"] * 1e3, h["stress_ratio"], label=f"particle friction {mu}")
+        va.plot(h["shear_displacement"] * 1e3, h["vertical_displacement"] * 1e3, label=f"particle friction {mu}")
         rows.append((mu, f"{s['e0']:.4f}", f"{s['peak']:.4f}", f"{s['critical']:.4f}", f"{s['critical_sd']:.4f}",
                      f"{s['dz_final'] * 1e3:.4f}"))
         print(f"mu {mu}: initial planar void ratio {s['e0']:.3f}, peak {s['peak']:.3f}, critical state {s['critical']:.3f} +/- {s['critical_sd']:.3f}, "
@@ -67,13 +70,14 @@ def main(argv=None):
     ga.set_xlabel("particle size [mm]")
     ga.set_ylabel("percent passing (by mass)")
     ga.set_title(f"(a) grading: d50 {g['d50'] * 1e3:.2f} mm, Cu {g['Cu']:.2f}")
-    sa.axhline(0.31, color="k", ls="--", lw=0.7, label="paper, mu=0.5: 0.31")
-    sa.set_xlabel("shear displacement [mm]")
-    sa.set_ylabel("stress ratio tau/sigma")
+    sa.axhline(0.31, color="k", ls="--", lw=0.7, label="paper, friction 0.5: 0.31")
+    sa.set_xlabel("shear displacement of the top platen [mm]")
+    sa.set_ylabel("stress ratio tau / sigma [-]")
     sa.set_title("(b) stress ratio")
-    va.set_xlabel("shear displacement [mm]")
-    va.set_ylabel("vertical displacement [mm] (+ dilation)")
+    va.set_xlabel("shear displacement of the top platen [mm]")
+    va.set_ylabel("vertical displacement [mm]\n(+ dilation: the top platen rises)")
     va.set_title("(c) vertical displacement")
+    fig.suptitle("Simple shear at constant normal stress, one curve per particle friction", fontsize=10)
     for axx in (sa, va):
         axx.legend(fontsize=7)
     fig.tight_layout()

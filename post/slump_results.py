@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """Slump test results (decks/slump/in.slump), in the form of the paper's Fig. 2:
-final surface profile per friction, slumped height and run-out.
+final surface profile per particle friction, slumped height and run-out.
+The test has no scene scaling: lengths are the column's own metres, x from
+the column's centre line, z up from the floor.
 
   slump_results.py runs/slump_mu0.5 runs/slump_mu0.3 ... --out PLOTS
 """
@@ -55,18 +57,22 @@ def main(argv=None):
     for k, (run, (s, xs, hs, p)) in enumerate(zip(a.runs, results)):
         mu = epb_post.friction_of(run) or run.name
         rows.append((mu, f"{s['height']:.5f}", f"{s['height_d50']:.2f}", f"{s['runout']:.4f}", s["n"]))
-        axes[0].plot(xs, hs, label=f"mu={mu}")
+        axes[0].plot(xs, hs, label=f"particle friction {mu}")
         ax = axes[k + 1]
         ax.scatter(p["x"], p["z"], s=1, c="tab:brown")
         ax.set_xlim(-half, half)
         ax.set_ylim(0, 1.1 * top)
         ax.set_aspect("equal")
-        ax.set_title(f"mu={mu}: slumped height {s['height'] * 1e3:.0f} mm ({s['height_d50']:.1f} d50), "
+        ax.set_xlabel("x [m]", fontsize=8)
+        ax.set_ylabel("z [m]", fontsize=8)
+        ax.set_title(f"particle friction {mu}: slumped height {s['height'] * 1e3:.0f} mm ({s['height_d50']:.1f} d50), "
                      f"|x| < {half:.2g} m shown", fontsize=8)
         print(f"mu {mu}: height {s['height']:.4f} m = {s['height_d50']:.2f} d50, run-out {s['runout']:.3f} m, "
               f"{s['n']} particles")
-    axes[0].set_ylabel("surface [m]")
-    axes[0].set_xlabel("x [m] (whole floor)")
+    axes[0].set_ylabel("surface height z [m]")
+    axes[0].set_xlabel("x from the column's centre line [m] (whole floor)")
+    axes[0].set_title("Slump test: final surface (highest disc top per 2 d50 bin), one curve per particle friction",
+                      fontsize=9)
     axes[0].legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(a.out / "slump.png", dpi=120)
