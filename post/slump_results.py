@@ -59,7 +59,11 @@ def main(argv=None):
         rows.append((mu, f"{s['height']:.5f}", f"{s['height_d50']:.2f}", f"{s['runout']:.4f}", s["n"]))
         axes[0].plot(xs, hs, label=f"particle friction {mu}")
         ax = axes[k + 1]
-        ax.scatter(p["x"], p["z"], s=1, c="tab:brown")
+        # the discs at their size
+        from matplotlib.collections import EllipseCollection
+        d = 2 * p["radius"]
+        ax.add_collection(EllipseCollection(d, d, np.zeros_like(d), units="xy", offsets=np.c_[p["x"], p["z"]],
+                                            offset_transform=ax.transData, facecolors="tab:brown", linewidths=0))
         ax.set_xlim(-half, half)
         ax.set_ylim(0, 1.1 * top)
         ax.set_aspect("equal")

@@ -170,8 +170,8 @@ def main(argv=None, read_field=epb_post.read_dump, read_contacts=epb_post.read_c
     epb_post.write_csv(a.out / "settlement_all.csv", ["case", "x_over_d", "settlement_mm"], all_rows)
     # the face passing the points' x, where a run got that far
     passed = sorted({x for x, f in obs_x if x <= f})
-    point_axes(fig_v, axes_v, "ABC", "vertical", "u_z [mm, prototype], + up", passed)
-    point_axes(fig_h, axes_h, "BC", "horizontal", "u_x [mm, prototype], + in the advance direction", passed)
+    point_axes(fig_v, axes_v, "ABC", "vertical", "u_z [mm, prototype]\n+ up", passed)
+    point_axes(fig_h, axes_h, "BC", "horizontal", "u_x [mm, prototype]\n+ in the advance direction (+x)", passed)
     fig_v.savefig(a.out / "points_vertical.png", dpi=120)
     fig_h.savefig(a.out / "points_horizontal.png", dpi=120)
     epb_post.write_csv(a.out / "points.csv", ["case", "face_m", "ax_mm", "az_mm", "bx_mm", "bz_mm", "cx_mm", "cz_mm"],
@@ -307,13 +307,17 @@ def forces(c, sc, ms, out, legend, plt, run):
     for name, segs_m in outline.items():
         keep = np.any((np.abs(segs_m[:, :, 0] - face) < 2 * D) & (np.abs(segs_m[:, :, 1] - zc) < 2 * D), axis=1)
         color = "tab:red" if name != "lining" else "tab:orange"
-        axx.add_collection(LineCollection(segs_m[keep], colors=color, linewidths=2.0, zorder=5))
+        seg = segs_m[keep]
+        if name == "lining":  # behind the launch (x < 0) it trails in the empty box
+            seg = seg[np.max(seg[:, :, 0], axis=1) > 0.0]
+            seg[:, :, 0] = np.maximum(seg[:, :, 0], 0.0)
+        axx.add_collection(LineCollection(seg, colors=color, linewidths=2.0, zorder=5))
     axx.plot([], [], color="tab:red", lw=2, label="machine: shield, cutterhead, bulkhead")
     if "lining" in outline:
         axx.plot([], [], color="tab:orange", lw=2, label="tunnel lining")
     for share in (0.25, 1.0):
         axx.plot([], [], color="0.15", lw=0.2 + 3.0 * share, label=f"contact force {share * fmax:.3g} N/m")
-    axx.set_xlim(face - 2 * D, face + 2 * D)
+    axx.set_xlim(max(face - 2 * D, 0.0), face + 2 * D)
     axx.set_ylim(zc - 2 * D, zc + 2 * D)
     axx.set_aspect("equal")
     axx.set_xlabel("x [m, prototype] (advance along +x)")
