@@ -84,7 +84,9 @@ def write_series(run, speed=0.1, last_milestone=None, lining="still", force=Fals
             epb_vtk.write_polydata(files["particles"], epb_vtk.particles_polydata(read_field(field), c, lam, m))
         if have_contacts and (force or stale(files["forces"], contacts)):
             epb_vtk.write_polydata(files["forces"], epb_vtk.force_chain_polydata(read_contacts(contacts), lam))
-        if stls and (force or stale(files["machine"], field, *stls)):
+        # (not against the STL files: the deck redraws them, the same, on every
+        # run, a resumed one too)
+        if stls and (force or stale(files["machine"], field)):
             # the face at the milestone (within one step's advance): m lambda
             parts = epb_vtk.machine_parts(run, m * lam - sc["embed"])
             v = machine_velocities(m, speed, last_milestone, lining)

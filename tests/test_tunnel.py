@@ -262,6 +262,11 @@ def extend():
           f"{face:.12g}")
     x, _ = machine_points(short / "vtk/machine_0.6.vtp")
     check(min(x) <= 0.0, "rear end of the lining at face 0.6 m [m] (the launch is x = 0)", "<= 0", f"{min(x):.4g}")
+    # the first run stopped the machine at 0.45 m: its VTK file, kept by the
+    # extension's post/write_pvd.py, says so
+    v = epb_vtk.read_vtk(short / "vtk/machine_0.45.vtp")["cell_data"]["velocity"]
+    check(float(abs(v).max()) == 0.0, "largest machine speed in vtk/machine_0.45.vtp after the extension [m/s]",
+          "0 (stopped there by the first run)", f"{float(abs(v).max()):g}")
     p = epb_post.read_dump(short / "field_0.6.dump")
     inside = (p["x"] < face - s["chamber"]) & (abs(p["z"] - s["axis_z"]) < s["diameter"] / 2)
     check(int(inside.sum()) == 0, "particle centres inside the lining behind the bulkhead", 0, int(inside.sum()))
