@@ -45,6 +45,8 @@ def liggghts(exe, deck, cwd, variables, np=1, log="log.lammps", console=None):
     """Run a deck; with console (a path) its screen output is appended there,
     as for runs side by side, whose lines would otherwise mix."""
     cmd = epb_post.liggghts_command(exe, deck, variables, log, np)
+    # the engine opens its log before the deck makes its out folder
+    (pathlib.Path(cwd) / log).parent.mkdir(parents=True, exist_ok=True)
     print("epb demo:", " ".join(cmd), flush=True)
     t0 = time.time()
     if console:

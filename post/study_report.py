@@ -531,6 +531,8 @@ def conclusions(at, by_ms, advances=(0.9, 1.4, 1.9), converged=3.4):
 
 
 def rotation_plot(at, out, plt):
+    if not at:
+        return {}
     fig, axes = plt.subplots(1, len(at), figsize=(3.2 * len(at), 3.2), squeeze=False)
     means = {}
     for axx, (f, c) in zip(axes[0], at.items()):
@@ -586,9 +588,13 @@ def main(argv=None):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    tunnel_results.main([str(r) for r in runs.values()] + ["--out", str(out), "--milestone", f"{a.milestone:g}"],
-                        read_field=read_field, read_contacts=read_contacts)
-    apr = rotation_plot(at, out, plt)
+    # the figures of the cases that reached the milestone (tunnel_results.py
+    # refuses one that did not); the rows say which are not measured
+    reached = [str(runs[f]) for f, c in at.items() if c.ok()]
+    if reached:
+        tunnel_results.main(reached + ["--out", str(out), "--milestone", f"{a.milestone:g}"],
+                            read_field=read_field, read_contacts=read_contacts)
+    apr = rotation_plot({f: c for f, c in at.items() if c.ok()}, out, plt)
     rows = conclusions(at, by_ms, advances, a.converged)
     epb_post.write_csv(out / "conclusions.csv", ["id", "conclusion", "quantity", "values", "verdict", "note", "paper"],
                        [(i, t, q, "; ".join(f"{k:g}: {fmt(v) if not isinstance(v, str) else v}" for k, v in vals.items()),
