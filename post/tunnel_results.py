@@ -160,8 +160,12 @@ def main(argv=None, read_field=epb_post.read_dump, read_contacts=epb_post.read_c
         face = h["face_proto"]
         conv = 1e3 / sc["lambda"]
         obs_x.append((sc["obs_x"] / sc["lambda"], float(face.max())))
+        # C's circle is on the axis: once the cutterhead excavates one of its
+        # discs it no longer measures the ground ("point C can no longer be
+        # used"), and an emptied group's mean reads 0: its curve stops there
+        whole = h["c_count"] == h["c_count"][0] if "c_count" in h else np.ones(len(face), bool)
         for axx, key in zip(list(axes_v) + list(axes_h), ("az", "bz", "cz", "bx", "cx")):
-            axx.plot(face, h[key] * conv, label=legend)
+            axx.plot(face, np.where(whole | (key[0] != "c"), h[key] * conv, np.nan), label=legend)
         point_rows += [(lab, f"{f_:.5f}", *(f"{h[k][i] * conv:.5f}" for k in ("ax", "az", "bx", "bz", "cx", "cz")))
                        for i, f_ in enumerate(face)]
     settlement_axes(ax_all, f"Surface settlement with the face at {a.milestone:g} m (prototype)", "case")
@@ -200,7 +204,8 @@ def point_axes(fig, axes, names, direction, ylabel, passed):
         axx.axhline(0.0, color="0.6", lw=0.5)
         for x in passed:
             axx.axvline(x, color="k", ls=":", lw=0.8)
-        axx.set_title(f"point {name}: {direction} displacement", fontsize=10)
+        axx.set_title(f"point {name}: {direction} displacement"
+                      + ("\n(until the cutterhead excavates one of its discs)" if name == "C" else ""), fontsize=10)
         axx.set_xlabel("face position (advance) [m, prototype]")
         axx.set_ylabel(ylabel)
         axx.legend(fontsize=7)
