@@ -260,6 +260,18 @@ def read_csv(path):
     return {h: column(k) for k, h in enumerate(head)}
 
 
+def point_emptied(hist, name):
+    """History rows (tunnel deck's history.csv as read_csv gives it) where
+    observation point name ('a', 'b', 'c') measures no disc any more: the
+    excavation took every disc of its circle, and the engine's mean over an
+    empty group reads exactly 0 in both components (a displacement of the
+    ground is never exactly 0 after the first row)."""
+    empty = (hist[name + "x"] == 0.0) & (hist[name + "z"] == 0.0)
+    empty[0] = False
+    # once emptied it stays empty: the deleted discs do not come back
+    return np.maximum.accumulate(empty)
+
+
 def grading(r):
     """Mass-based grading of discs (mass ~ d^2): d50, d10, d60 and Cu."""
     d = np.sort(2.0 * r)

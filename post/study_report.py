@@ -242,7 +242,16 @@ class Case:
             face = self.ms
         elif not self.reaches(face):
             return float("nan")
-        return float(np.interp(face, self.hist["face_proto"], self.hist[key]) * 1e3 / self.lam)
+        h = self.hist
+        value = np.where(epb_post.point_emptied(h, key[0]), np.nan, h[key])
+        return float(np.interp(face, h["face_proto"], value) * 1e3 / self.lam)
+
+    def emptied_by(self, key, face):
+        """Whether the excavation had taken every disc of the point's circle
+        by the face position [prototype m]."""
+        h = self.hist
+        gone = epb_post.point_emptied(h, key[0]) & (h["face_proto"] <= face + 1e-9)
+        return bool(gone.any())
 
     def history_of(self, key, lo, hi, count_key=None):
         """An observation point's displacement [mm] over the history rows with
@@ -252,6 +261,7 @@ class Case:
         sel = (h["face_proto"] >= lo) & (h["face_proto"] <= hi)
         if count_key:
             sel &= h[count_key] == h[count_key][0]
+        sel &= ~epb_post.point_emptied(h, key[0])
         return h[key][sel] * 1e3 / self.lam
 
     def reaches(self, face):
@@ -440,16 +450,25 @@ def conclusions(at, by_ms, advances=(0.9, 1.4, 1.9), converged=3.4):
             row(cid, t, q, {}, "not measured",
                 f"the drive ends before the face reaches {converged:g} m for friction {', '.join(f'{f:g}' for f in short)}")
             return
+        # a point whose discs the excavation took measures nothing after
+        gone = [f for f in fr if at[f].emptied_by(key, converged)]
+        point_name = "A" if key == "az" else "B"
+        gone_note = (f"; {point_name}'s discs all excavated by {converged:g} m for friction "
+                     + ", ".join(f"{f:g}" for f in gone)) if gone else ""
+        if 0.5 in gone or 0.0 in gone:
+            row(cid, t, q, {}, "not measured", gone_note.lstrip("; "))
+            return
         v = {f: at[f].point(key, converged) for f in fr}
         D, xo = c5.d_proto(), c5.obs_x()
-        late = {f: at[f].change(key, converged - D, converged) for f in fr}
-        early = {f: at[f].change(key, xo - D, xo) for f in fr}
-        settled = [f for f in fr if late[f] < early[f]]
-        ok = v[0.5] > 0 > v[0.0] and len(settled) == len(fr)
+        kept = [f for f in fr if f not in gone]
+        late = {f: at[f].change(key, converged - D, converged) for f in kept}
+        early = {f: at[f].change(key, xo - D, xo) for f in kept}
+        settled = [f for f in kept if late[f] < early[f]]
+        ok = v[0.5] > 0 > v[0.0] and len(settled) == len(kept)
         row(cid, t, q, v, "holds" if ok else "does not hold",
             f"with the face at {converged:g} m; > 0 at 0.5 and < 0 at 0, and in every case the change over the "
             f"last D of the drive smaller than over the D before the face reaches the point: "
-            + ", ".join(f"{f:g}: {late[f]:.3g} vs {early[f]:.3g} mm" for f in fr))
+            + ", ".join(f"{f:g}: {late[f]:.3g} vs {early[f]:.3g} mm" for f in kept) + gone_note)
 
     converged_sign("V1", "Point A goes from upheaval (0.5) to subsidence (0), and converges",
                    "vertical displacement of A once converged [mm], + up", "az")

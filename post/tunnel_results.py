@@ -163,9 +163,11 @@ def main(argv=None, read_field=epb_post.read_dump, read_contacts=epb_post.read_c
         # C's circle is on the axis: once the cutterhead excavates one of its
         # discs it no longer measures the ground ("point C can no longer be
         # used"), and an emptied group's mean reads 0: its curve stops there
+        # A's and B's stop where the excavation has taken all their discs
         whole = h["c_count"] == h["c_count"][0] if "c_count" in h else np.ones(len(face), bool)
         for axx, key in zip(list(axes_v) + list(axes_h), ("az", "bz", "cz", "bx", "cx")):
-            axx.plot(face, np.where(whole | (key[0] != "c"), h[key] * conv, np.nan), label=legend)
+            kept = whole if key[0] == "c" else ~epb_post.point_emptied(h, key[0])
+            axx.plot(face, np.where(kept, h[key] * conv, np.nan), label=legend)
         point_rows += [(lab, f"{f_:.5f}", *(f"{h[k][i] * conv:.5f}" for k in ("ax", "az", "bx", "bz", "cx", "cz")))
                        for i, f_ in enumerate(face)]
     settlement_axes(ax_all, f"Surface settlement with the face at {a.milestone:g} m (prototype)", "case")
