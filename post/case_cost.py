@@ -75,8 +75,11 @@ def face_by_step(text, log):
         cells = line.split()
         if cells[:1] == ["Step"]:
             if fix_id not in cells:
-                sys.exit(f"case_cost: {log}: no thermo column {fix_id} (the face of fix tunnel_advance {fix_id}); "
-                         f"the tunnel deck's thermo_style prints f_{fix_id}")
+                # the run of no steps before the machine exists (the deck
+                # raising the box top on a fresh start) prints the default
+                # thermo columns: no face to read
+                head = None
+                continue
             head, col = cells, cells.index(fix_id)
         elif line.startswith("Loop time"):
             head = None
