@@ -120,12 +120,14 @@ def tunnel(a, run_dir, ground_dir, mu):
     # an interrupted case resumes from its newest periodic restart; a case that
     # finished at an earlier last milestone goes on from its end state
     restart = newest_whole_restart(a.exe, out, mu)
-    remaining = [m for m in a.milestones if not (out / f"field_{m:g}.dump").exists()]
     earlier = 0
     if restart and (out / "resume.in").exists():
-        # the deck continues the advance from the restart's face position
+        # the deck continues the advance from the restart's face position,
+        # passing over the milestones behind it (their fields were written
+        # before the restart) and writing again the fields of one at it; it
+        # keeps history.csv's rows up to the restart's step
         print(f"epb demo: case mu_cond {mu:g} resumes from {restart}")
-        variables.update(resume=1, restart_file=restart, milestones=[f"{m:g}" for m in remaining])
+        variables.update(resume=1, restart_file=restart)
         if (out / "wall_time.txt").exists():
             earlier = float((out / "wall_time.txt").read_text().split()[0])
     console = out / "console.txt" if a.side_by_side > 1 else None

@@ -147,3 +147,19 @@ add_test(NAME run_demo_resume
          COMMAND ${EPB_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_run_demo.py --np 1 --ground ${EPB_TEST_GROUND})
 set_tests_properties(run_demo_resume PROPERTIES ENVIRONMENT "${EPB_TEST_ENV}" TIMEOUT 900 PROCESSORS 2
                      FIXTURES_REQUIRED tiny_ground)
+
+# One case killed with SIGKILL at a seeded random moment after its first
+# periodic restart, then run_demo.py again: the resumed history.csv (one
+# header) and last fields equal the straight run's byte for byte, 1 and 2
+# ranks (the seeds put the kill in the first leg on 2 ranks, past the first
+# milestone on 1).
+foreach(np_seed 1:9 2:3)
+  string(REPLACE ":" ";" parts ${np_seed})
+  list(GET parts 0 np)
+  list(GET parts 1 seed)
+  add_test(NAME run_demo_kill_np${np}
+           COMMAND ${EPB_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_run_demo.py kill --seed ${seed} --np ${np}
+                   --ground ${EPB_TEST_GROUND})
+  set_tests_properties(run_demo_kill_np${np} PROPERTIES ENVIRONMENT "${EPB_TEST_ENV}" TIMEOUT 900
+                       PROCESSORS ${np} FIXTURES_REQUIRED tiny_ground)
+endforeach()

@@ -15,12 +15,25 @@ tiny ground (fixture of test_ground.py), two cases side by side:
   3. run again unchanged: nothing is rerun (every case reported done);
   4. run with another --tunnel-var: refused in one line, the case untouched.
 
+kill: one case with periodic restarts, killed with SIGKILL (run_demo.py,
+mpirun and the engines alike) at a random moment after its first restart
+(seeded: --seed S), then run_demo.py again: it resumes from the newest
+restart, and its history.csv, one header, and its last fields equal those
+of the same case run straight through, byte for byte, on 1 rank and on 2
+(the deck's chunks, decks/tunnel/advance.in, make the straight run cross the
+set-ups a resumed run starts with).
+
   test_run_demo.py --np N --ground DIR
+  test_run_demo.py kill --seed S --np N --ground DIR
 """
+import os
 import pathlib
+import random
 import re
+import signal
 import subprocess
 import sys
+import time
 
 import numpy as np
 
@@ -68,7 +81,106 @@ def check_cost(out, face_from, face_to):
     return advance
 
 
+def session_pids(sid):
+    """The processes of the session sid (a command started in a session of
+    its own: run_demo.py, its mpirun, the engines, which mpirun puts in
+    process groups of their own), zombies left out."""
+    pids = []
+    for stat in pathlib.Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[3]) == sid and fields[0] != "Z":  # after the name: state, ppid, pgrp, session
+            pids.append(int(stat.parent.name))
+    return pids
+
+
+def kill_session(sid, timeout=30):
+    """SIGKILL to every process of the session sid, until none is left."""
+    end = time.time() + timeout
+    while time.time() < end:
+        pids = session_pids(sid)
+        if not pids:
+            return
+        for pid in pids:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+        time.sleep(0.1)
+    raise RuntimeError(f"processes of session {sid} still there after SIGKILL: {session_pids(sid)}")
+
+
+def kill_and_resume():
+    seed = int(sys.argv[sys.argv.index("--seed") + 1])
+    rng = random.Random(seed)
+    mu, every = "0.1", 3000
+    args = [sys.executable, str(POST / "run_demo.py"), "--exe", EXE, "--scene", "tiny", "--cases", mu,
+            "--milestones", "0.4,0.5", "--np", str(NP), "--restart-every", str(every), "--progress", "100000", *FAST]
+    folders = {}
+    for name in ("straight", "killed"):
+        folders[name] = workdir(f"run_demo_{name}")
+        (folders[name] / "tiny").mkdir()
+        (folders[name] / "tiny" / "ground").symlink_to(GROUND)
+    p = subprocess.run([*args, "--runs", str(folders["straight"])], capture_output=True, text=True, timeout=900)
+    check(p.returncode == 0, "the straight run: exit status", 0, p.returncode if p.returncode == 0 else
+          f"{p.returncode}: {(p.stdout + p.stderr)[-400:]}")
+    straight = case_dir(folders["straight"], mu)
+    rows = (straight / "history.csv").read_text().count("\n") - 1
+    # the moment: a history row drawn between the first restart's and the
+    # last but three (the run must not finish before the kill)
+    first_rs = next(ln for ln in (straight / "log.tunnel").read_text().splitlines() if ln.startswith("tunnel: restart"))
+    step_rs = int(first_rs.split(" at step ")[1].split(",")[0])
+    steps = [int(float(ln.rsplit(",", 1)[1])) for ln in (straight / "history.csv").read_text().splitlines()[1:]]
+    lo = next(i for i, s_ in enumerate(steps) if s_ > step_rs) + 1
+    at = rng.randint(lo, rows - 3)
+    print(f"seed {seed}: the kill comes when the history holds {at} of {rows} rows (first restart at step {step_rs})",
+          flush=True)
+    killed = case_dir(folders["killed"], mu)
+    log = folders["killed"] / "first.txt"
+    with open(log, "w") as f:
+        first = subprocess.Popen([*args, "--runs", str(folders["killed"])], stdout=f, stderr=subprocess.STDOUT,
+                                 start_new_session=True)
+    end = time.time() + 600
+    history_file = killed / "history.csv"
+    while time.time() < end and first.poll() is None:
+        n = history_file.read_text().count("\n") - 1 if history_file.exists() else 0
+        if n >= at:
+            break
+        time.sleep(0.02)
+    check(first.poll() is None, "the run to be killed: still running at the drawn moment", "running",
+          f"ended with {first.returncode}: {log.read_text()[-300:]}")
+    kill_session(first.pid)
+    first.wait()
+    n_killed = history_file.read_text().count("\n") - 1
+    check(not (killed / "tunnel_end.restart").exists(), "the killed case: unfinished (no tunnel_end.restart)",
+          "unfinished", "finished" if (killed / "tunnel_end.restart").exists() else "unfinished")
+    p = subprocess.run([*args, "--runs", str(folders["killed"])], capture_output=True, text=True, timeout=900)
+    text = p.stdout + p.stderr
+    check(p.returncode == 0, "the resumed run: exit status", 0, p.returncode if p.returncode == 0 else
+          f"{p.returncode}: {text[-400:]}")
+    resumed = re.search(r"resumes from (\S+)", text)
+    check(resumed is not None, "the second run resumes from a periodic restart", "a 'resumes from' line",
+          resumed.group(1) if resumed else text[-300:])
+    cut = re.search(r"history_resume.py: (.*)", text)
+    print(f"killed with {n_killed} history rows written; resumed from {resumed.group(1)}; "
+          f"{cut.group(1) if cut else 'no history_resume line'}", flush=True)
+    a, b = (straight / "history.csv").read_text(), history_file.read_text()
+    check(b.count("face_proto,") == 1, "header lines in the resumed history.csv", 1, b.count("face_proto,"))
+    la, lb = a.splitlines(), b.splitlines()
+    first_diff = next((i for i, (x, y) in enumerate(zip(la, lb)) if x != y), None)
+    check(a == b, f"the resumed history.csv against the straight run's, row for row ({NP} rank(s))",
+          f"identical, {len(la)} lines", "identical" if a == b else
+          f"{len(lb)} lines, first difference at line {first_diff}: {lb[first_diff] if first_diff is not None else ''}")
+    for name in ("field_0.5.dump", "contacts_0.5.dump"):
+        same = (straight / name).read_bytes() == (killed / name).read_bytes()
+        check(same, f"{name}, resumed against straight ({NP} rank(s))", "identical", "identical" if same else "differs")
+
+
 def main():
+    if sys.argv[1] == "kill":
+        return kill_and_resume()
     runs = workdir("run_demo")
     (runs / "tiny").mkdir()
     # the fixture's ground serves: run_demo.py skips a ground that exists
