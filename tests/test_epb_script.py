@@ -14,19 +14,21 @@ EPB = ROOT / "epb"
 
 
 def usage():
-    """The script's usage: its header, lines 2-13, as it prints them."""
-    return EPB.read_text().splitlines()[1:13]
+    """The script's usage: its header, the comment lines after the first,
+    as it prints them."""
+    lines = EPB.read_text().splitlines()[1:]
+    return lines[:next(i for i, l in enumerate(lines) if not l.startswith("#"))]
 
 
 def main():
     want = usage()
-    check(want[0].startswith("# epb:") and any("./epb bench" in l for l in want), "the usage text (epb, lines 2-13)",
+    check(want[0].startswith("# epb:") and any("./epb bench" in l for l in want), "the usage text (epb, its header)",
           "the header, './epb bench' in it", want[0])
     p = subprocess.run([str(EPB), "frobnicate"], capture_output=True, text=True, timeout=30)
     err = p.stderr.splitlines()
     check(p.returncode == 2, "./epb frobnicate: exit status", 2, p.returncode)
     check(p.stdout == "", "./epb frobnicate: stdout", "empty", repr(p.stdout[:200]))
-    line = "epb: unknown command 'frobnicate' (build, test, demo, study, bench)"
+    line = "epb: unknown command 'frobnicate' (build, test, demo, study, bench, install)"
     check(err[:1] == [line], "./epb frobnicate: first line of stderr", line, err[:1])
     check(err[1:] == want, "./epb frobnicate: the lines after it", "the usage", err[1:3])
     p = subprocess.run([str(EPB)], capture_output=True, text=True, timeout=30)
