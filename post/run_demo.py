@@ -170,6 +170,9 @@ def main(argv=None):
     ap.add_argument("--progress", type=int, default=20000, help="steps between progress lines")
     ap.add_argument("--restart-every", type=int, default=100000, help="steps between restart files of a case")
     ap.add_argument("--report", action="store_true", help="write the conclusions report (post/study_report.py)")
+    ap.add_argument("--no-plots", action="store_true",
+                    help="run the cases only, no ground profile and no plots (a cluster's case jobs: the report "
+                         "job draws them once)")
     ap.add_argument("--calibration", action="store_true", help="run the shear and slump tests first")
     ap.add_argument("--tunnel-var", action="append", default=[], metavar="NAME=VALUE",
                     help="a deck variable for every tunnel case (repeatable), e.g. machine_friction_factor=0")
@@ -182,6 +185,8 @@ def main(argv=None):
     if reserved & set(a.tunnel_var):
         ap.error(f"--tunnel-var {', '.join(sorted(reserved & set(a.tunnel_var)))}: set by run_demo.py itself "
                  "(with --runs, --scene, --cases, --milestones)")
+    if a.no_plots and a.report:
+        ap.error("--no-plots and --report: the report needs the plots")
     if a.np < 1 or a.side_by_side < 1:
         ap.error(f"--np {a.np} --side-by-side {a.side_by_side}: both must be >= 1")
     if a.seed < 1 or a.layers < 0:
@@ -193,11 +198,15 @@ def main(argv=None):
     if a.calibration:
         calibration(a, run_dir)
     g = ground(a, run_dir)
-    subprocess.run([PY, str(ROOT / "post/ground_profile.py"), str(g / "ground.dump"),
-                    "--out", str(run_dir / "plots/ground_profile")], check=True)
+    if not a.no_plots:
+        subprocess.run([PY, str(ROOT / "post/ground_profile.py"), str(g / "ground.dump"),
+                        "--out", str(run_dir / "plots/ground_profile")], check=True)
     cases = [float(mu) for mu in a.cases.split(",")]
     with concurrent.futures.ThreadPoolExecutor(max_workers=a.side_by_side) as pool:
         runs = list(pool.map(lambda mu: tunnel(a, run_dir, g, mu), cases))
+    if a.no_plots:
+        print(f"epb demo: finished in {time.time() - t0:.0f} s (no plots: --no-plots)")
+        return
     subprocess.run([PY, str(ROOT / "post/tunnel_results.py"), *map(str, runs), "--out", str(run_dir / "plots"),
                     "--milestone", f"{a.milestones[-1]:g}"], check=True)
     if a.report:

@@ -163,3 +163,18 @@ foreach(np_seed 1:9 2:3)
   set_tests_properties(run_demo_kill_np${np} PROPERTIES ENVIRONMENT "${EPB_TEST_ENV}" TIMEOUT 900
                        PROCESSORS ${np} FIXTURES_REQUIRED tiny_ground)
 endforeach()
+
+# decks/cluster/submit_study.sh's refusals (no Slurm, no controller, an
+# unknown scene, bad milestones) in one line each, before any sbatch; the
+# chain's three sbatch calls against a stand-in sbatch.
+add_test(NAME cluster_submit_errors COMMAND ${EPB_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_cluster.py errors)
+set_tests_properties(cluster_submit_errors PROPERTIES ENVIRONMENT "${EPB_TEST_ENV}" TIMEOUT 120)
+# The tiny study's jobs on a one-node Slurm on localhost (tests/slurm_cluster.py,
+# as root; installs slurm-wlm and munge through ./epb install when missing):
+# ground, four-case array on 2 ranks each, report; one case requeued, one
+# warned of its wall time; the requeued case's history against the straight
+# run's; a failing chain.  Label cluster: not in ./epb test; ./epb test
+# cluster (ctest -L cluster).  About 6 min on 2 busy cores.
+add_test(NAME cluster_slurm_np2 COMMAND ${EPB_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_cluster.py slurm --seed 1)
+set_tests_properties(cluster_slurm_np2 PROPERTIES ENVIRONMENT "${EPB_TEST_ENV}" TIMEOUT 600 PROCESSORS 2
+                     LABELS cluster SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

@@ -24,6 +24,23 @@ study_dir() {  # scene seed
   if [ "$2" = 1 ]; then echo "$EPB_RUNS/$1"; else echo "$EPB_RUNS/$1_seed$2"; fi
 }
 
+# mpirun as this job's user may run it: root (a container, a test cluster)
+# needs Open MPI's --allow-run-as-root
+mpirun_cmd=(mpirun)
+if [ "$(id -u)" = 0 ]; then mpirun_cmd+=(--allow-run-as-root); fi
+
+# On a failed run: the first ERROR line of the newest of the logs given
+# (globs, e.g. the case's log.tunnel) into the job's output file, so that
+# the chain's stop reads in one place (the jobs after it are cancelled:
+# submit_study.sh gives them --kill-on-invalid-dep=yes).
+job_failed() {  # exit-status log-glob ...
+  local rc="$1" log line; shift
+  log=$(ls -t "$@" 2>/dev/null | head -1 || true)
+  line=$(grep -m1 '^ERROR' "$log" 2>/dev/null || true)
+  echo "epb cluster: job ${SLURM_JOB_ID:-(no Slurm)} failed (exit $rc)${log:+; $log}: ${line:-no ERROR line in the log}" >&2
+  exit "$rc"
+}
+
 # Run a command; when Slurm warns that the job's wall time is nearly over
 # (sbatch --signal=B:USR1@SECONDS, set by submit_study.sh), stop it and put
 # the job back in the queue: the next start resumes from the restart files
@@ -31,6 +48,7 @@ study_dir() {  # scene seed
 # A requeued job keeps its id, so the jobs that depend on it still wait.
 # The command runs in its own process group (setsid), so that the stop
 # reaches every process under it (run_demo.py, its mpirun, the engines).
+# EPB_LOGS (globs) are the logs job_failed reads when the command fails.
 run_chained() {
   setsid "$@" &
   child=$!
@@ -38,5 +56,7 @@ run_chained() {
         kill -TERM -- "-$child" 2>/dev/null || true; wait "$child" || true
         if [ -n "${SLURM_JOB_ID:-}" ]; then scontrol requeue "$SLURM_JOB_ID"; fi
         exit 0' USR1
-  wait "$child"
+  local rc=0
+  wait "$child" || rc=$?
+  if [ "$rc" != 0 ]; then job_failed "$rc" ${EPB_LOGS:-}; fi
 }

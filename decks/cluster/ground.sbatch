@@ -13,6 +13,7 @@ resume=()
 last=$(ls "$out"/layer_*.restart 2>/dev/null | sed 's/.*layer_\([0-9]*\)\.restart/\1/' | sort -n | tail -1 || true)
 if [ -n "$last" ]; then resume=(-var resume_layer "$last"); echo "epb cluster: ground resumes after layer $last"; fi
 cd "$out"
-run_chained mpirun -np "$EPB_NP" "$EPB_EXE" -in "$EPB_ROOT/decks/ground/in.ground" -var decks "$EPB_ROOT/decks" \
+EPB_LOGS="$out/log.ground*"
+run_chained "${mpirun_cmd[@]}" -np "$EPB_NP" "$EPB_EXE" -in "$EPB_ROOT/decks/ground/in.ground" -var decks "$EPB_ROOT/decks" \
   -var scene "$scene" -var seed "$seed" -var out "$out" -var python "$PY" ${resume[@]+"${resume[@]}"} \
   -log "$out/log.ground${last:+_from_layer$last}"
