@@ -217,9 +217,18 @@ def pressure():
           f"< {got['high'][1]:.4g}", f"{got['low'][1]:.4g}")
 
 
+# The rank tests drive with the prescribed (rate) excavation, whose removed
+# count follows the advance to a particle: they compare what the ranks
+# change, the force sums' order.  In balance mode the removal follows the
+# chamber's inflow, which a round-off difference in the flow moves by a few
+# discs more; balance's own invariants are checked on 2 ranks (invariants,
+# restart).
+RANKS_CASE = {"excavation": "rate"}
+
+
 def ranks():
-    one, _ = drive(np=1)
-    two, _ = drive(np=2)
+    one, _ = drive(np=1, **RANKS_CASE)
+    two, _ = drive(np=2, **RANKS_CASE)
     compare_statistics(one, two, "1 against 2 ranks", epb_post.read_scene(one)["d50"])
 
 
@@ -229,10 +238,10 @@ def split():
     into a 2 x 2 grid of near-equal counts (a product of x and z quantiles,
     not exact per cell); each run matches the 1-rank run in statistics, with
     exact bookkeeping, as the z split does (ranks)."""
-    one, _ = drive(np=1)
+    one, _ = drive(np=1, **RANKS_CASE)
     d50 = epb_post.read_scene(one)["d50"]
     for n, grid, spread in ((2, (2, 1, 1), 0.02), (4, (2, 1, 2), 0.10)):
-        out, text = drive(np=n, split="balanced")
+        out, text = drive(np=n, split="balanced", **RANKS_CASE)
         lines = [l for l in text.splitlines() if l.startswith("fix rank_split:")]
         check(len(lines) == 1, f"rank_split report lines on {n} ranks", 1, len(lines))
         words = lines[0].split()
