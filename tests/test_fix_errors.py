@@ -226,30 +226,32 @@ def cases():
         yield style, line, want, FIXES[style][2]
 
 
+def refused(style, variables, label):
+    """Runs the bad-fix deck with variables; the failure text, or None when
+    it stopped with the one-line error of fix style ('fix STYLE bad: ...')
+    that variables['want'] gives."""
+    want = variables.pop("want")
+    rc, text = run(DECK, variables, np=NP, timeout=60, expect_ok=False)
+    errors = [l for l in text.splitlines() if l.startswith("ERROR")]
+    expected = f"ERROR: fix {style} bad: {want}"
+    got = f"rc {rc}: " + (errors[0] if errors else "(no ERROR line)")
+    if rc == 0 or not errors or not errors[0].startswith(expected):
+        return f"[{label}] expected '{expected}', got {got}"
+    return None
+
+
 def setting_cases():
     """A fix line in a deck whose settings it refuses; returns the failures."""
-    failures = []
-    for style, line, variables, want in SETTING_FAULTS:
-        rc, text = run(DECK, dict(variables, fixline=line), np=NP, timeout=60, expect_ok=False)
-        errors = [l for l in text.splitlines() if l.startswith("ERROR")]
-        expected = f"ERROR: fix {style} bad: {want}"
-        got = f"rc {rc}: " + (errors[0] if errors else "(no ERROR line)")
-        if rc == 0 or not errors or not errors[0].startswith(expected):
-            failures.append(f"[{line}; {variables}] expected '{expected}', got {got}")
-    return failures
+    found = (refused(style, dict(variables, fixline=line, want=want), f"{line}; {variables}")
+             for style, line, variables, want in SETTING_FAULTS)
+    return [f for f in found if f]
 
 
 def order_cases():
     """A fix that must come after others, with one defined after it."""
-    failures = []
-    for style, line, postlude, want in ORDER_FAULTS:
-        rc, text = run(DECK, {"fixline": line, "postlude": postlude}, np=NP, timeout=60, expect_ok=False)
-        errors = [l for l in text.splitlines() if l.startswith("ERROR")]
-        expected = f"ERROR: fix {style} bad: {want}"
-        got = f"rc {rc}: " + (errors[0] if errors else "(no ERROR line)")
-        if rc == 0 or not errors or not errors[0].startswith(expected):
-            failures.append(f"[{line}; {postlude}] expected '{expected}', got {got}")
-    return failures
+    found = (refused(style, {"fixline": line, "postlude": postlude, "want": want}, f"{line}; {postlude}")
+             for style, line, postlude, want in ORDER_FAULTS)
+    return [f for f in found if f]
 
 
 def deck_check_cases():
