@@ -223,12 +223,12 @@ def pressure():
 # chamber's inflow, which a round-off difference in the flow moves by a few
 # discs more; balance's own invariants are checked on 2 ranks (invariants,
 # restart).
-RANKS_CASE = {"excavation": "rate"}
+PRESCRIBED_EXCAVATION = {"excavation": "rate"}
 
 
 def ranks():
-    one, _ = drive(np=1, **RANKS_CASE)
-    two, _ = drive(np=2, **RANKS_CASE)
+    one, _ = drive(np=1, **PRESCRIBED_EXCAVATION)
+    two, _ = drive(np=2, **PRESCRIBED_EXCAVATION)
     compare_statistics(one, two, "1 against 2 ranks", epb_post.read_scene(one)["d50"])
 
 
@@ -238,10 +238,10 @@ def split():
     into a 2 x 2 grid of near-equal counts (a product of x and z quantiles,
     not exact per cell); each run matches the 1-rank run in statistics, with
     exact bookkeeping, as the z split does (ranks)."""
-    one, _ = drive(np=1, **RANKS_CASE)
+    one, _ = drive(np=1, **PRESCRIBED_EXCAVATION)
     d50 = epb_post.read_scene(one)["d50"]
     for n, grid, spread in ((2, (2, 1, 1), 0.02), (4, (2, 1, 2), 0.10)):
-        out, text = drive(np=n, split="balanced", **RANKS_CASE)
+        out, text = drive(np=n, split="balanced", **PRESCRIBED_EXCAVATION)
         lines = [l for l in text.splitlines() if l.startswith("fix rank_split:")]
         check(len(lines) == 1, f"rank_split report lines on {n} ranks", 1, len(lines))
         words = lines[0].split()
@@ -341,7 +341,11 @@ def lining():
     time they rode on the shield before its tail passed them.)"""
     carried = {}
     for motion in ("moving", "still"):
-        out, _ = drive(lining=motion, shield_length=0.3, mu_cond=0.5, milestones=[0.5, 0.6], last_milestone=0.6)
+        # the prescribed excavation: with balance at friction 0.5 the face
+        # pushes the soil it cannot admit forward, over the lining too, and
+        # the lining's own drag is what this compares
+        out, _ = drive(lining=motion, shield_length=0.3, mu_cond=0.5, milestones=[0.5, 0.6], last_milestone=0.6,
+                       **PRESCRIBED_EXCAVATION)
         s = epb_post.read_scene(out)
         p, q = (epb_post.read_dump(out / f"field_{m}.dump") for m in ("0.5", "0.6"))
         tail = (0.5 - 0.3) * s["lambda"]
