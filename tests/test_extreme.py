@@ -130,7 +130,7 @@ def tunnel():
     speed = 1.0  # 10x the paper's 0.1 m/s
     out, _, text = drive("fast", speed=speed)
     rows = bookkeeping(out, "advance 1 m/s")
-    vmax = max(v for b in thermo_blocks(text) for v in b["vmax"])
+    vmax = max(v for b in thermo_blocks(text) if "vmax" in b for v in b["vmax"])
     check(vmax < 10 * speed, "largest particle speed at 1 m/s advance [m/s]", f"< {10 * speed:g}", f"{vmax:.3f}")
     check(rows[-1]["removed_area"] > 0, "area excavated at 1 m/s [m2]", "> 0", f"{rows[-1]['removed_area']:.3g}")
 
@@ -151,7 +151,7 @@ def tunnel():
     out, _, text = drive("overfull", excavation="rate", removal_factor=0)
     rows = bookkeeping(out, "no removal (over-full chamber)")
     check(rows[-1]["removed_area"] == 0.0, "area removed with removal_factor 0 [m2]", 0, rows[-1]["removed_area"])
-    vmax = max(v for b in thermo_blocks(text) for v in b["vmax"])
+    vmax = max(v for b in thermo_blocks(text) if "vmax" in b for v in b["vmax"])
     check(vmax < 10.0, "largest particle speed, over-full chamber [m/s]", "< 10", f"{vmax:.3f}")
 
     out, _, text = drive("huge_cap", cap_depth=100)
@@ -180,7 +180,7 @@ def tunnel():
     out, rc, text = drive("noclear", expect_ok=False, clear="no")
     if rc == 0:
         bookkeeping(out, "machine placed into the soil (clear no)")
-        vmax = [v for b in thermo_blocks(text) for v in b["vmax"]]
+        vmax = [v for b in thermo_blocks(text) if "vmax" in b for v in b["vmax"]]
         check(vmax[-1] < 10.0, "last largest particle speed with the machine placed into the soil [m/s]", "< 10",
               f"{vmax[-1]:.3f}")
     else:

@@ -95,7 +95,7 @@ def stiff():
         finite_table(blocks, f"slump kn x{factor}")
         n0, n1 = blocks[0]["Atoms"][0], blocks[-1]["Atoms"][-1]
         check(n0 == n1, f"particles at the end of the slump, kn x{factor}", f"{n0:g} (none lost)", f"{n1:g}")
-        vmax = max(v for b in blocks for v in b["vmax"])
+        vmax = max(v for b in blocks if "vmax" in b for v in b["vmax"])
         bound = 2.0 * math.sqrt(2.0 * G * 0.16) + 0.5  # free fall from the wall height, plus the wall speed
         check(vmax < bound, f"largest particle speed in the slump, kn x{factor} [m/s]", f"< {bound:.2f}",
               f"{vmax:.3f}")
@@ -110,17 +110,21 @@ def stiff():
     # shear at x1000 is not run: a servo that stays stable on a stiffer
     # specimen must slow down as 1/sqrt(kn) (deck in.shear), so consolidating
     # the specimen costs kn x the steps (x1000: 1000x the x1 consolidation)
+    # and so must the shear: the specimen dilates at a rate proportional to
+    # the shear rate, and a platen slowed as 1/sqrt(kn) that is sheared at
+    # the x1 rate trails the dilation (kn x100 at 0.5 m/s: a steady 19 %
+    # above the set stress, std 4 %; at 0.05 m/s 1.9 %, std 0.3 %)
     for factor in (10, 100):
         out = workdir(f"shear_kn{factor}")
         _, text = run(DECKS / "shear/in.shear",
                       {"out": out, "mu_soil": 0.5, "width": 0.1, "height": 0.05, "shear_strain": 0.03,
-                       "shear_rate": 0.5, "gain": 0.5, "kn": KN * factor, "kt": KT * factor,
+                       "shear_rate": 0.5 / math.sqrt(factor), "gain": 0.5, "kn": KN * factor, "kt": KT * factor,
                        "settle_max": 40, "python": sys.executable}, np=NP, cwd=out, timeout=1200)
         blocks = thermo_blocks(text)
         finite_table(blocks, f"shear kn x{factor}")
         n0, n1 = blocks[0]["Atoms"][0], blocks[-1]["Atoms"][-1]
         check(n0 == n1, f"particles at the end of the shear test, kn x{factor}", f"{n0:g} (none lost)", f"{n1:g}")
-        vmax = max(v for b in blocks for v in b["vmax"])
+        vmax = max(v for b in blocks if "vmax" in b for v in b["vmax"])
         # while consolidating, the servo drives the platen at up to gain x (relative stress error <= 1)
         # = 0.5 m/s into the loose specimen (no gravity): a disc struck by it leaves at up to twice that
         check(vmax < 4 * 0.5, f"largest particle speed in the shear test, kn x{factor} [m/s]",
@@ -162,7 +166,7 @@ def tunnel_stiff(ground):
         bad = int((h["accounted"] != h["initial"]).sum())
         check(bad == 0, f"history rows where present + removed != initial, tunnel kn x{factor} (of {len(h['initial'])})",
               0, bad)
-        vmax = max(v for b in blocks for v in b["vmax"])
+        vmax = max(v for b in blocks if "vmax" in b for v in b["vmax"])
         # The ground was settled with 1/factor of these springs: its contacts
         # keep their overlaps delta = F / kn, which now store factor x the
         # energy, released as speed (physics, not instability).  Bound: a disc
