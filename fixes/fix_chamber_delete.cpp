@@ -49,14 +49,23 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-namespace {
-struct Candidate {
+struct FixChamberDelete::Candidate {
   double z;
   double x;
   double area;
   int tag;
 };
+
+namespace {
 const double MAX_RATE_FACTOR = 10.0;
+
+// Summed in removal order, the same on any rank count.
+template <class C>
+double area_of(const std::vector<C> &chamber) {
+  double a = 0.0;
+  for (const C &c : chamber) a += c.area;
+  return a;
+}
 }  // namespace
 
 FixChamberDelete::FixChamberDelete(LAMMPS *lmp, int narg, char **arg)
@@ -166,7 +175,7 @@ void FixChamberDelete::setup(int /*vflag*/) {
   // the chamber as the machine was placed (tunnel_advance clears its
   // footprint in setup_pre_exchange, before this): full of soil
   if (std::isnan(fill_)) {
-    fill_ = chamber_area_ = chamber_area();
+    fill_ = chamber_area_ = area_of(gather_chamber());
     if (mode_ == BALANCE && comm->me == 0) {
       char msg[200];
       snprintf(msg, sizeof msg,
@@ -236,27 +245,18 @@ void FixChamberDelete::pre_exchange() {
   pressure_ = mean_pressure();
   if (mode_ == PRESSURE && std::isfinite(pressure_))
     factor = std::min(std::max(1.0 + gain_ * (pressure_ - p_target_) / p_target_, 0.0), MAX_RATE_FACTOR);
+  if (mode_ != BALANCE) target_area_ += factor * area_per_metre_ * advance;
+  check_nothing_lost();
+  const std::vector<Candidate> chamber = gather_chamber();
+  in_chamber_ = static_cast<int>(chamber.size());
+  const double held = area_of(chamber);
   // balance: what the face brought in since the last removal is what the
   // chamber holds above its fill (nothing when the chamber runs short)
-  if (mode_ == BALANCE)
-    target_area_ = removed_area_ + std::max(chamber_area() - fill_, 0.0);
-  else
-    target_area_ += factor * area_per_metre_ * advance;
-  check_nothing_lost();
+  if (mode_ == BALANCE) target_area_ = removed_area_ + std::max(held - fill_, 0.0);
   const bigint before = removed_;
-  remove(target_area_ - removed_area_);
+  const double taken = remove(chamber, target_area_ - removed_area_);
   expected_ -= removed_ - before;
-  chamber_area_ = chamber_area();
-}
-
-// Particle area [m2] whose centres are in the chamber, over all ranks.
-double FixChamberDelete::chamber_area() {
-  double mine = 0.0, all = 0.0;
-  for (int i = 0; i < atom->nlocal; i++)
-    if ((atom->mask[i] & groupbit) && tunnel_->in_chamber(atom->x[i][0], atom->x[i][2]))
-      mine += M_PI * atom->radius[i] * atom->radius[i];
-  MPI_Allreduce(&mine, &all, 1, MPI_DOUBLE, MPI_SUM, world);
-  return all;
+  chamber_area_ = held - taken;
 }
 
 // Solid area removed over the solid area of the undisturbed ground the face
@@ -268,7 +268,7 @@ double FixChamberDelete::excavation_ratio() {
   return removed_area_ / ((1.0 - porosity_) * swept);
 }
 
-void FixChamberDelete::remove(double area_wanted) {
+std::vector<FixChamberDelete::Candidate> FixChamberDelete::gather_chamber() {
   double **x = atom->x;
   double *r = atom->radius;
   std::vector<Candidate> mine;
@@ -299,19 +299,23 @@ void FixChamberDelete::remove(double area_wanted) {
   std::vector<Candidate> all(total / W);
   for (size_t k = 0; k < all.size(); k++)
     all[k] = {recv[W * k], recv[W * k + 1], recv[W * k + 2], static_cast<int>(recv[W * k + 3])};
-  in_chamber_ = static_cast<int>(all.size());
-  if (area_wanted <= 0.0 || all.empty()) return;
-
   std::sort(all.begin(), all.end(), [](const Candidate &a, const Candidate &b) {
     if (a.z != b.z) return a.z < b.z;
     if (a.x != b.x) return a.x < b.x;
     return a.tag < b.tag;
   });
+  return all;
+}
+
+// Deletes chamber particles, lowest first, towards area_wanted; returns the
+// area deleted.
+double FixChamberDelete::remove(const std::vector<Candidate> &chamber, double area_wanted) {
+  if (area_wanted <= 0.0) return 0.0;
   // take particles while the next one brings the removed area nearer the
   // target than leaving it: the running error stays within half a particle
   std::vector<int> chosen;
   double taken = 0.0;
-  for (const Candidate &c : all) {
+  for (const Candidate &c : chamber) {
     if (taken + 0.5 * c.area > area_wanted) break;
     taken += c.area;
     chosen.push_back(c.tag);
@@ -323,6 +327,7 @@ void FixChamberDelete::remove(double area_wanted) {
   removed_ += epb_delete::delete_local(lmp, local);
   removed_area_ += taken;
   in_chamber_ -= static_cast<int>(chosen.size());
+  return taken;
 }
 
 // The record starts with its version, a negative number: a record of

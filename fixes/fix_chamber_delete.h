@@ -15,6 +15,8 @@ FixStyle(chamber_delete,FixChamberDelete)
 #ifndef LMP_FIX_CHAMBER_DELETE_H
 #define LMP_FIX_CHAMBER_DELETE_H
 
+#include <vector>
+
 #include "fix.h"
 
 namespace LAMMPS_NS {
@@ -43,9 +45,10 @@ class FixChamberDelete : public Fix {
   bigint pressure_samples_ = 0;
   bigint particles_now() const;
   void check_nothing_lost();
-  bigint expected_ = -1;  // particles that must be present (-1: not counted yet)
-  void remove(double area_wanted);
-  double chamber_area();
+  bigint expected_ = -1;                    // particles that must be present (-1: not counted yet)
+  struct Candidate;                         // a chamber particle, as every rank sees it
+  std::vector<Candidate> gather_chamber();  // every rank's chamber particles, in removal order
+  double remove(const std::vector<Candidate> &chamber, double area_wanted);
   double excavation_ratio();
 
   char *tunnel_id_;
