@@ -32,10 +32,11 @@ if(NOT gen_rc EQUAL 0)
 endif()
 
 file(GLOB EPB_FIX_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/fixes/fix_*.cpp ${CMAKE_SOURCE_DIR}/fixes/pair_*.cpp)
-# The disc kernel equals the stock contact model to the last bit only if the
-# compiler keeps each product rounded (no fused multiply-add).
-file(GLOB EPB_PAIR_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/fixes/pair_*.cpp)
-set_source_files_properties(${EPB_PAIR_SOURCES} PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The disc kernels equal the stock contact model to the last bit only if the
+# compiler keeps each product rounded (no fused multiply-add); -fno-math-errno
+# changes no result (it only drops the errno branch around each square root).
+file(GLOB EPB_PAIR_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/fixes/pair_*.cpp ${CMAKE_SOURCE_DIR}/fixes/fix_wall_disc2d.cpp)
+set_source_files_properties(${EPB_PAIR_SOURCES} PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
 
 add_executable(liggghts-epb src/main.cpp src/register_fixes.cpp ${EPB_FIX_SOURCES})
 target_include_directories(liggghts-epb PRIVATE ${CMAKE_SOURCE_DIR}/fixes ${CMAKE_SOURCE_DIR}/src

@@ -127,12 +127,7 @@ def main(argv=None):
                          "neighbours_per_atom": last["neighs"],
                          "rates_stock": " ".join(f"{m['rate']:.2f}" for m in runs[(scene, np, "stock")]),
                          "rates_fast": " ".join(f"{m['rate']:.2f}" for m in runs[(scene, np, "fast")])})
-    cols = list(rows[0])
-    (a.out / "contact_path.csv").write_text(
-        ",".join(cols) + "\n" + "".join(",".join(str(r[c]) for c in cols) + "\n" for r in rows))
-    md = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-    md += ["| " + " | ".join(str(r[c]) for c in cols) + " |" for r in rows]
-    (a.out / "contact_path.md").write_text("\n".join(md) + "\n")
+    md = epb_post.write_table(a.out, "contact_path", rows)
     print("\n".join(md))
     print(f"contact_path.py: wrote {a.out / 'contact_path.csv'} and .md")
 

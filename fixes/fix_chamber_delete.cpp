@@ -24,9 +24,12 @@
 // bulkhead, ties broken by atom ID; the soil above stays against the
 // bulkhead, whose load is the chamber pressure.  The choice is made
 // from the gathered candidates of all ranks, so 1 and N ranks remove the same
-// particles.  Removal happens in pre_exchange on steps this fix forces to be
-// reneighbouring steps, so no neighbour list or ghost refers to a removed
-// particle.
+// particles.  The chamber is measured and the particles chosen every `every`
+// steps in post_integrate; only when some are chosen does the fix make the
+// step a reneighbouring one, and they are deleted in its pre_exchange (the
+// positions are those of the choice), so no neighbour list or ghost refers to
+// a removed particle.  A check that removes nothing costs no neighbour build:
+// at the small scene one disc is due every few thousand steps.
 
 #include "fix_chamber_delete.h"
 
@@ -43,6 +46,7 @@
 #include "epb_timer.h"
 #include "error.h"
 #include "fix_tunnel_advance.h"
+#include "fix_wall_disc2d.h"
 #include "modify.h"
 #include "update.h"
 
@@ -126,8 +130,7 @@ FixChamberDelete::FixChamberDelete(LAMMPS *lmp, int narg, char **arg)
   if (mode_ == PRESSURE && !pressure_id_) fail(error, this, "mode pressure needs keyword 'bulkhead'");
   if (mode_ == SOLID && porosity_ < 0.0)
     fail(error, this, "mode solid needs keyword 'porosity' (the ground's planar porosity at the tunnel)");
-  if (pressure_id_)
-    pressure_fix_ = other_fix(error, modify, this, "bulkhead", pressure_id_, "mesh/surface/stress");
+  if (pressure_id_) find_bulkhead();
   // rate [m2/s] at the machine's speed is area_per_metre * speed
   if (rate >= 0.0) {
     if (tunnel_->speed() <= 0.0 && rate > 0.0)
@@ -157,13 +160,16 @@ FixChamberDelete::~FixChamberDelete() {
 }
 
 // with a bulkhead the fix also samples its force every step (END_OF_STEP)
-int FixChamberDelete::setmask() { return pressure_id_ ? PRE_EXCHANGE | END_OF_STEP : PRE_EXCHANGE; }
+int FixChamberDelete::setmask() {
+  const int always = POST_INTEGRATE | PRE_EXCHANGE;
+  return pressure_id_ ? always | END_OF_STEP : always;
+}
 
 void FixChamberDelete::init() {
   epb_args::require_unchanged(error, modify, this, tunnel_id_, tunnel_);
   if (pressure_id_ && modify->find_fix(pressure_id_) < 0)
     epb_args::fail(error, this, std::string("bulkhead mesh fix '") + pressure_id_ + "' was deleted");
-  if (pressure_id_) pressure_fix_ = modify->fix[modify->find_fix(pressure_id_)];
+  if (pressure_id_) find_bulkhead();
   if (!atom->radius_flag) epb_args::fail(error, this, "needs atom_style sphere");
 }
 
@@ -185,7 +191,9 @@ void FixChamberDelete::setup(int /*vflag*/) {
       if (logfile) fputs(msg, logfile);
     }
   }
-  next_reneighbor = (update->ntimestep / every_ + 1) * every_;
+  next_check_ = (update->ntimestep / every_ + 1) * every_;
+  next_reneighbor = -1;
+  pending_.clear();
   check_nothing_lost();
 }
 
@@ -227,17 +235,37 @@ double FixChamberDelete::mean_pressure() {
   return mean;
 }
 
+// The bulkhead is a mesh/surface/stress fix, or the part named bulkhead of a
+// fix wall/disc2d machine.
+void FixChamberDelete::find_bulkhead() {
+  pressure_fix_ = epb_args::other_fix(error, modify, this, "bulkhead", pressure_id_, "");
+  bulkhead_walls_ = nullptr;
+  if (strcmp(pressure_fix_->style, "wall/disc2d") == 0) {
+    bulkhead_walls_ = static_cast<FixWallDisc2d *>(pressure_fix_);
+    bulkhead_part_ = bulkhead_walls_->part_index("bulkhead");
+    if (bulkhead_part_ < 0)
+      epb_args::fail(
+          error, this,
+          std::string("'bulkhead' fix '") + pressure_id_ + "' (wall/disc2d) has no part named bulkhead");
+  } else if (strcmp(pressure_fix_->style, "mesh/surface/stress") != 0) {
+    epb_args::fail(error, this,
+                   std::string("'bulkhead' fix '") + pressure_id_ + "' is style " + pressure_fix_->style +
+                       ", expected mesh/surface/stress or wall/disc2d");
+  }
+}
+
 double FixChamberDelete::chamber_pressure() {
   if (!pressure_fix_) return NAN;
   // mesh/surface/stress: vector 1-3 is the total force on the mesh [N]
-  const double fx = pressure_fix_->compute_vector(0);
+  const double fx =
+      bulkhead_walls_ ? bulkhead_walls_->part_force(bulkhead_part_, 0) : pressure_fix_->compute_vector(0);
   return std::fabs(fx) / (tunnel_->diameter() * thickness_);
 }
 
-void FixChamberDelete::pre_exchange() {
+void FixChamberDelete::post_integrate() {
   epb_timer::Scope timing(self_seconds_);
-  if (next_reneighbor != update->ntimestep) return;
-  next_reneighbor = update->ntimestep + every_;
+  if (next_check_ != update->ntimestep) return;
+  next_check_ = update->ntimestep + every_;
 
   const double advance = tunnel_->travelled() - last_travelled_;
   last_travelled_ = tunnel_->travelled();
@@ -253,10 +281,24 @@ void FixChamberDelete::pre_exchange() {
   // balance: what the face brought in since the last removal is what the
   // chamber holds above its fill (nothing when the chamber runs short)
   if (mode_ == BALANCE) target_area_ = removed_area_ + std::max(held - fill_, 0.0);
-  const bigint before = removed_;
-  const double taken = remove(chamber, target_area_ - removed_area_);
-  expected_ -= removed_ - before;
+  const double taken = choose(chamber, target_area_ - removed_area_);
+  removed_area_ += taken;
+  in_chamber_ -= static_cast<int>(pending_.size());
   chamber_area_ = held - taken;
+  // the same choice on every rank: all of them reneighbour, or none
+  if (!pending_.empty()) next_reneighbor = update->ntimestep;
+}
+
+void FixChamberDelete::pre_exchange() {
+  epb_timer::Scope timing(self_seconds_);
+  if (next_reneighbor != update->ntimestep || pending_.empty()) return;
+  std::vector<int> local;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (std::binary_search(pending_.begin(), pending_.end(), atom->tag[i])) local.push_back(i);
+  const bigint gone = epb_delete::delete_local(lmp, local);
+  removed_ += gone;
+  expected_ -= gone;
+  pending_.clear();
 }
 
 // Solid area removed over the solid area of the undisturbed ground the face
@@ -307,26 +349,20 @@ std::vector<FixChamberDelete::Candidate> FixChamberDelete::gather_chamber() {
   return all;
 }
 
-// Deletes chamber particles, lowest first, towards area_wanted; returns the
-// area deleted.
-double FixChamberDelete::remove(const std::vector<Candidate> &chamber, double area_wanted) {
+// Chooses chamber particles, lowest first, towards area_wanted (their tags,
+// sorted, in pending_); returns their area.
+double FixChamberDelete::choose(const std::vector<Candidate> &chamber, double area_wanted) {
+  pending_.clear();
   if (area_wanted <= 0.0) return 0.0;
   // take particles while the next one brings the removed area nearer the
   // target than leaving it: the running error stays within half a particle
-  std::vector<int> chosen;
   double taken = 0.0;
   for (const Candidate &c : chamber) {
     if (taken + 0.5 * c.area > area_wanted) break;
     taken += c.area;
-    chosen.push_back(c.tag);
+    pending_.push_back(c.tag);
   }
-  std::sort(chosen.begin(), chosen.end());
-  std::vector<int> local;
-  for (int i = 0; i < atom->nlocal; i++)
-    if (std::binary_search(chosen.begin(), chosen.end(), atom->tag[i])) local.push_back(i);
-  removed_ += epb_delete::delete_local(lmp, local);
-  removed_area_ += taken;
-  in_chamber_ -= static_cast<int>(chosen.size());
+  std::sort(pending_.begin(), pending_.end());
   return taken;
 }
 

@@ -31,6 +31,7 @@ class FixChamberDelete : public Fix {
   void init() override;
   void setup(int) override;
   void end_of_step() override;
+  void post_integrate() override;
   void pre_exchange() override;
   void write_restart(FILE *) override;
   void restart(char *) override;
@@ -48,14 +49,19 @@ class FixChamberDelete : public Fix {
   bigint expected_ = -1;                    // particles that must be present (-1: not counted yet)
   struct Candidate;                         // a chamber particle, as every rank sees it
   std::vector<Candidate> gather_chamber();  // every rank's chamber particles, in removal order
-  double remove(const std::vector<Candidate> &chamber, double area_wanted);
+  double choose(const std::vector<Candidate> &chamber, double area_wanted);
+  std::vector<int> pending_;  // tags chosen at this step's check, deleted in its pre_exchange
+  bigint next_check_ = -1;    // step of the next check
   double excavation_ratio();
 
   char *tunnel_id_;
   class FixTunnelAdvance *tunnel_;
   char *pressure_id_;  // mesh/surface/stress fix of the bulkhead (pressure mode)
   class Fix *pressure_fix_;
-  int every_;  // steps between removals
+  class FixWallDisc2d *bulkhead_walls_ = nullptr;  // the machine's walls, when the bulkhead is their part
+  int bulkhead_part_ = -1;
+  void find_bulkhead();
+  int every_;  // steps between checks of the chamber
   enum Mode { RATE, PRESSURE, BALANCE, SOLID } mode_;
   double porosity_;         // planar porosity of the undisturbed ground at the tunnel (-1: not given)
   double fill_;             // [m2] chamber particle area held in balance mode (NaN: not measured yet)

@@ -11,3 +11,4 @@
 #include "fix_nve_disc2d.h"
 #include "fix_far_field_sleep.h"
 #include "fix_rank_split.h"
+#include "fix_wall_disc2d.h"

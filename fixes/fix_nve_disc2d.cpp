@@ -8,6 +8,14 @@
 // inertia, on every half step (the first of a run too: fix slab2d scales the
 // set-up's torque before the first initial_integrate), as it is for
 // nve/sphere, which divides by 0.4 m r^2 as this fix does.
+//
+// Two things make it cheaper than nve/sphere beyond the left-out updates,
+// with the same numbers: each particle's kick factors (the two divisions of
+// nve/sphere's kick) are computed once per neighbour build, when the
+// particles may have been reordered, not at every half step; and where fix
+// slab2d is on this fix's group, its per-step force completion (the lock
+// and the disc inertia) is done in this fix's final pass, particle by
+// particle, just before the kick that reads it (fix slab2d leaves it).
 
 #include "fix_nve_disc2d.h"
 
@@ -16,6 +24,7 @@
 
 #include "atom.h"
 #include "epb_args.h"
+#include "fix_slab2d.h"
 #include "force.h"
 #include "group.h"
 #include "modify.h"
@@ -28,22 +37,25 @@ namespace {
 const double SPHERE_INERTIA = 0.4;  // I / (m r^2) of nve/sphere, which fix slab2d corrects for
 }
 
-FixNveDisc2d::FixNveDisc2d(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg), dtv_(0.0), dtf_(0.0) {
+FixNveDisc2d::FixNveDisc2d(LAMMPS *lmp, int narg, char **arg)
+    : Fix(lmp, narg, arg), dtv_(0.0), dtf_(0.0), slab_(nullptr) {
   if (narg > 3) epb_args::unknown_keyword(error, this, arg[3]);
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
     epb_args::fail(error, this, "needs atom_style sphere (radius, rmass, omega, torque)");
   time_integrate = 1;
 }
 
-int FixNveDisc2d::setmask() { return INITIAL_INTEGRATE | FINAL_INTEGRATE; }
+int FixNveDisc2d::setmask() { return INITIAL_INTEGRATE | FINAL_INTEGRATE | PRE_NEIGHBOR; }
 
 void FixNveDisc2d::init() {
   // the left-out updates are zero only where fix slab2d holds the particles
   bool covered = false;
-  for (int i = 0; i < modify->nfix; i++)
-    if (std::strcmp(modify->fix[i]->style, "slab2d") == 0 &&
-        (modify->fix[i]->igroup == group->find("all") || modify->fix[i]->igroup == igroup))
-      covered = true;
+  slab_ = nullptr;
+  for (int i = 0; i < modify->nfix; i++) {
+    if (std::strcmp(modify->fix[i]->style, "slab2d") != 0) continue;
+    if (modify->fix[i]->igroup == group->find("all") || modify->fix[i]->igroup == igroup) covered = true;
+    if (modify->fix[i]->igroup == igroup) slab_ = static_cast<FixSlab2d *>(modify->fix[i]);
+  }
   if (!covered) epb_args::fail(error, this, "needs fix slab2d on the same group (or all)");
   // a rank's own particles: only the rank holding one knows (error->one)
   for (int i = 0; i < atom->nlocal; i++)
@@ -57,40 +69,56 @@ void FixNveDisc2d::init() {
 void FixNveDisc2d::reset_dt() {
   dtv_ = update->dt;
   dtf_ = 0.5 * update->dt * force->ftm2v;
+  kick_factors();
 }
 
-namespace {
+void FixNveDisc2d::setup_pre_neighbor() { kick_factors(); }
 
-// Half a step of velocity and spin for particle i (nve/sphere's kick).
-inline void kick(double dtf, double dtfrotate, int i, double **v, double **f, double **omega, double **torque,
-                 const double *radius, const double *rmass) {
-  const double dtfm = dtf / (rmass[i] * 1.0);
-  v[i][0] += dtfm * f[i][0];
-  v[i][2] += dtfm * f[i][2];
-  const double dtirotate = dtfrotate / (radius[i] * radius[i] * rmass[i]);
-  omega[i][1] += dtirotate * torque[i][1];
+void FixNveDisc2d::pre_neighbor() { kick_factors(); }
+
+// nve/sphere's dtfm = dtf / m and dtirotate = dtfrotate / (r^2 m), per
+// particle, for the particles as they are now ordered.
+void FixNveDisc2d::kick_factors() {
+  const int n = atom->nlocal;
+  const double dtfrotate = dtf_ / SPHERE_INERTIA;
+  dtfm_.resize(n);
+  dtirotate_.resize(n);
+  for (int i = 0; i < n; i++) {
+    dtfm_[i] = dtf_ / (atom->rmass[i] * 1.0);
+    dtirotate_[i] = dtfrotate / (atom->radius[i] * atom->radius[i] * atom->rmass[i]);
+  }
 }
-
-}  // namespace
 
 void FixNveDisc2d::initial_integrate(int /*vflag*/) {
-  double **x = atom->x, **v = atom->v;
+  double **x = atom->x, **v = atom->v, **f = atom->f, **omega = atom->omega, **torque = atom->torque;
   const int *mask = atom->mask;
   const int nlocal = igroup == atom->firstgroup ? atom->nfirst : atom->nlocal;
-  const double dtfrotate = dtf_ / SPHERE_INERTIA;
+  if (static_cast<int>(dtfm_.size()) != atom->nlocal) kick_factors();
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    kick(dtf_, dtfrotate, i, v, atom->f, atom->omega, atom->torque, atom->radius, atom->rmass);
+    v[i][0] += dtfm_[i] * f[i][0];
+    v[i][2] += dtfm_[i] * f[i][2];
+    omega[i][1] += dtirotate_[i] * torque[i][1];
     x[i][0] += dtv_ * v[i][0];
     x[i][2] += dtv_ * v[i][2];
   }
 }
 
 void FixNveDisc2d::final_integrate() {
+  double **v = atom->v, **f = atom->f, **omega = atom->omega, **torque = atom->torque;
   const int *mask = atom->mask;
   const int nlocal = igroup == atom->firstgroup ? atom->nfirst : atom->nlocal;
-  const double dtfrotate = dtf_ / SPHERE_INERTIA;
-  for (int i = 0; i < nlocal; i++)
-    if (mask[i] & groupbit)
-      kick(dtf_, dtfrotate, i, atom->v, atom->f, atom->omega, atom->torque, atom->radius, atom->rmass);
+  if (static_cast<int>(dtfm_.size()) != atom->nlocal) kick_factors();
+  const double scale = slab_ ? slab_->torque_scale() : 1.0;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    if (slab_) {  // fix slab2d's completion of the step's force (FixSlab2d::complete_force)
+      f[i][1] = 0.0;
+      torque[i][0] = torque[i][2] = 0.0;
+      torque[i][1] *= scale;
+    }
+    v[i][0] += dtfm_[i] * f[i][0];
+    v[i][2] += dtfm_[i] * f[i][2];
+    omega[i][1] += dtirotate_[i] * torque[i][1];
+  }
 }

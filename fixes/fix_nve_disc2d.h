@@ -12,6 +12,8 @@ FixStyle(nve/disc2d,FixNveDisc2d)
 #ifndef LMP_FIX_NVE_DISC2D_H
 #define LMP_FIX_NVE_DISC2D_H
 
+#include <vector>
+
 #include "fix.h"
 
 namespace LAMMPS_NS {
@@ -24,9 +26,14 @@ class FixNveDisc2d : public Fix {
   void initial_integrate(int) override;
   void final_integrate() override;
   void reset_dt() override;
+  void setup_pre_neighbor() override;
+  void pre_neighbor() override;
 
  private:
-  double dtv_, dtf_;  // [s] full and half step (times ftm2v)
+  void kick_factors();
+  double dtv_, dtf_;                      // [s] full and half step (times ftm2v)
+  class FixSlab2d *slab_;                 // fix slab2d on this group, whose step completion this fix does
+  std::vector<double> dtfm_, dtirotate_;  // per particle: half-step kick factors
 };
 
 }  // namespace LAMMPS_NS

@@ -11,10 +11,12 @@
 // (once conditioned, a particle stays conditioned, as foam that stays in the
 // soil would).
 //
-// Types change only in pre_exchange on steps this fix forces to be
-// reneighbouring steps: the exchange and border communication that follow
-// carry the new types to the ghost copies, so every rank sees the same type
-// for a particle and 1 and N ranks agree.
+// Types change every `every` steps in post_integrate, on the owned particles,
+// and a forward communication of this fix then carries them to the ghost
+// copies before any force is computed, so every rank sees the same type for
+// a particle and 1 and N ranks agree.  No neighbour build is needed for it
+// (it was forced at every check; the zone's edge passes a disc every few
+// thousand steps).
 
 #include "fix_region_friction.h"
 
@@ -22,6 +24,7 @@
 #include <cstring>
 
 #include "atom.h"
+#include "comm.h"
 #include "epb_args.h"
 #include "epb_timer.h"
 #include "error.h"
@@ -81,9 +84,8 @@ FixRegionFriction::FixRegionFriction(LAMMPS *lmp, int narg, char **arg)
     fail(error, this, "'soil_type' and 'cond_type' are both " + std::to_string(soil_type_));
   if (cap_depth_ < 0.0) cap_depth_ = tunnel_->radius();  // default: a half disc ahead of the face
 
-  force_reneighbor = 1;
-  next_reneighbor = -1;
-  scalar_flag = 1;  // particles of the conditioned type now
+  comm_forward = 1;  // the type
+  scalar_flag = 1;   // particles of the conditioned type now
   vector_flag = 1;
   size_vector = 4;  // conditioned now, switched to conditioned, switched back, own time [s]
   global_freq = 1;
@@ -93,7 +95,9 @@ FixRegionFriction::FixRegionFriction(LAMMPS *lmp, int narg, char **arg)
 
 FixRegionFriction::~FixRegionFriction() { free(tunnel_id_); }
 
-int FixRegionFriction::setmask() { return PRE_EXCHANGE; }
+// PRE_EXCHANGE for setup_pre_exchange alone: the zone's types before the
+// set-up's exchange and neighbour build
+int FixRegionFriction::setmask() { return PRE_EXCHANGE | POST_INTEGRATE; }
 
 void FixRegionFriction::init() { epb_args::require_unchanged(error, modify, this, tunnel_id_, tunnel_); }
 
@@ -131,13 +135,23 @@ void FixRegionFriction::apply() {
 
 void FixRegionFriction::setup_pre_exchange() { apply(); }
 
-void FixRegionFriction::setup(int /*vflag*/) { next_reneighbor = (update->ntimestep / every_ + 1) * every_; }
+void FixRegionFriction::setup(int /*vflag*/) { next_check_ = (update->ntimestep / every_ + 1) * every_; }
 
-void FixRegionFriction::pre_exchange() {
+void FixRegionFriction::post_integrate() {
   epb_timer::Scope timing(self_seconds_);
-  if (next_reneighbor != update->ntimestep) return;
-  next_reneighbor = update->ntimestep + every_;
+  if (next_check_ != update->ntimestep) return;
+  next_check_ = update->ntimestep + every_;
   apply();
+  comm->forward_comm_fix(this);
+}
+
+int FixRegionFriction::pack_comm(int n, int *list, double *buf, int /*pbc_flag*/, int * /*pbc*/) {
+  for (int k = 0; k < n; k++) buf[k] = atom->type[list[k]];
+  return 1;  // values per particle (LIGGGHTS's Comm multiplies by the count)
+}
+
+void FixRegionFriction::unpack_comm(int n, int first, double *buf) {
+  for (int k = 0; k < n; k++) atom->type[first + k] = static_cast<int>(buf[k]);
 }
 
 double FixRegionFriction::compute_scalar() {

@@ -28,7 +28,10 @@ class FixRegionFriction : public Fix {
   void init() override;
   void setup_pre_exchange() override;
   void setup(int) override;
-  void pre_exchange() override;
+  void pre_exchange() override {}
+  void post_integrate() override;
+  int pack_comm(int, int *, double *, int, int *) override;
+  void unpack_comm(int, int, double *) override;
   double compute_scalar() override;
   double compute_vector(int) override;
 
@@ -46,6 +49,7 @@ class FixRegionFriction : public Fix {
   bool ellipse_;      // cap shape: half ellipse, else circular segment
   double cap_depth_;  // [m] how far the cap reaches ahead of the face
   int every_;
+  bigint next_check_ = -1;         // step of the next zone update
   bigint conditioned_, reverted_;  // switches since the fix was defined
 };
 

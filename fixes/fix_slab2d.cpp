@@ -29,6 +29,7 @@
 #include "comm.h"
 #include "epb_args.h"
 #include "error.h"
+#include "modify.h"
 #include "update.h"
 
 using namespace LAMMPS_NS;
@@ -95,6 +96,10 @@ void FixSlab2d::init() {
   // In init, before any fix's setup, so fixes that read masses in setup
   // (fix timestep_guard) see the disc masses.
   assign_disc_mass();
+  integrator_completes_ = false;
+  for (int i = 0; i < modify->nfix; i++)
+    if (strcmp(modify->fix[i]->style, "nve/disc2d") == 0 && modify->fix[i]->igroup == igroup)
+      integrator_completes_ = true;
 }
 
 // The set-up's force is complete only after every fix's setup: it is locked
@@ -131,8 +136,12 @@ void FixSlab2d::lock_out_of_plane() {
 }
 
 // Runs after every force contribution (pair, walls, other fixes), so the
-// lock and the inertia correction see the complete force and torque.
-void FixSlab2d::pre_final_integrate() { complete_force(); }
+// lock and the inertia correction see the complete force and torque; where
+// fix nve/disc2d integrates this fix's group, it does the same completion
+// in its own pass, particle by particle before each kick (doc/fix_nve_disc2d.md).
+void FixSlab2d::pre_final_integrate() {
+  if (!integrator_completes_) complete_force();
+}
 
 void FixSlab2d::complete_force() {
   double **f = atom->f, **torque = atom->torque;

@@ -25,17 +25,19 @@ class FixSlab2d : public Fix {
   void pre_initial_integrate() override;
   void pre_final_integrate() override;
   double compute_scalar() override;
+  double torque_scale() const { return torque_scale_; }
 
  private:
   void assign_disc_mass();
   void lock_out_of_plane();
   void complete_force();
 
-  double disc_density_;       // [kg/m3] material density of the 2D discs
-  double thickness_;          // [m] disc thickness the 2D model assumes
-  double torque_scale_;       // sphere inertia / disc inertia, 1 when off
-  double ymax_;               // [m] largest |y| of a centre accepted at init
-  bool setup_force_pending_;  // the set-up's force is not yet locked and scaled
+  double disc_density_;                // [kg/m3] material density of the 2D discs
+  double thickness_;                   // [m] disc thickness the 2D model assumes
+  double torque_scale_;                // sphere inertia / disc inertia, 1 when off
+  double ymax_;                        // [m] largest |y| of a centre accepted at init
+  bool setup_force_pending_;           // the set-up's force is not yet locked and scaled
+  bool integrator_completes_ = false;  // fix nve/disc2d on this group completes each step's force
 };
 
 }  // namespace LAMMPS_NS

@@ -9,6 +9,11 @@
 // The meshes restore their node positions from a restart file themselves;
 // this fix restores the face position and the placement bookkeeping.
 //
+// Or the machine is one fix wall/disc2d (`walls ID`, segments in the slab's
+// plane, drawn at advance 0 by the same script): it is placed each step at
+// the machine's travel and velocity, and its part named by `lining` is the
+// lining.
+//
 // The mesh named by `lining ID still` translates with the machine but keeps
 // node velocity zero: a plate of constant section sliding in its own
 // plane is, to the soil, the same surface as one at rest, so its contacts
@@ -30,6 +35,7 @@
 #include "epb_timer.h"
 #include "error.h"
 #include "fix_mesh.h"
+#include "fix_wall_disc2d.h"
 #include "modify.h"
 #include "tri_mesh.h"
 #include "update.h"
@@ -67,6 +73,11 @@ FixTunnelAdvance::FixTunnelAdvance(LAMMPS *lmp, int narg, char **arg)
       iarg += 2 + n;
       continue;
     }
+    if (strcmp(key, "walls") == 0) {
+      walls_id_ = value_of(error, this, narg, arg, iarg + 1, key);
+      iarg += 2;
+      continue;
+    }
     if (strcmp(key, "lining") == 0) {
       lining_id = value_of(error, this, narg, arg, iarg + 1, key);
       static const char *const motions[] = {"moving", "still", nullptr};
@@ -96,7 +107,10 @@ FixTunnelAdvance::FixTunnelAdvance(LAMMPS *lmp, int narg, char **arg)
       unknown_keyword(error, this, key);
     iarg += 2;
   }
-  if (mesh_ids_.empty()) fail(error, this, "missing required keyword 'meshes'");
+  if (mesh_ids_.empty() && walls_id_.empty())
+    fail(error, this, "missing required keyword 'meshes' or 'walls' (the machine's walls)");
+  if (!mesh_ids_.empty() && !walls_id_.empty())
+    fail(error, this, "'meshes' and 'walls' both given: the machine is drawn one way");
   if (diameter_ < 0.0) fail(error, this, "missing required keyword 'diameter'");
   if (std::isnan(axis_z_)) fail(error, this, "missing required keyword 'axis_z'");
   if (chamber_length_ < 0.0) fail(error, this, "missing required keyword 'chamber'");
@@ -114,7 +128,15 @@ FixTunnelAdvance::FixTunnelAdvance(LAMMPS *lmp, int narg, char **arg)
     for (size_t b = a + 1; b < mesh_ids_.size(); b++)
       if (strcmp(mesh_ids_[a], mesh_ids_[b]) == 0)
         fail(error, this, std::string("'meshes' lists '") + mesh_ids_[a] + "' twice");
-  if (!lining_id.empty()) {
+  if (!walls_id_.empty()) {
+    walls_ = static_cast<FixWallDisc2d *>(
+        other_fix(error, modify, this, "walls", walls_id_.c_str(), "wall/disc2d"));
+    if (!lining_id.empty()) {
+      const int part = walls_->part_index(lining_id);
+      if (part < 0) fail(error, this, "'lining' names '" + lining_id + "', which is no part of the 'walls'");
+      if (lining_still) still_part_ = part;
+    }
+  } else if (!lining_id.empty()) {
     size_t k = 0;
     while (k < mesh_ids_.size() && lining_id != mesh_ids_[k]) k++;
     if (k == mesh_ids_.size())
@@ -159,6 +181,13 @@ bool FixTunnelAdvance::mesh_unchanged(size_t k) const {
 }
 
 void FixTunnelAdvance::init() {
+  // placed before any set-up force: the walls' fix is defined before this
+  // one, so its setup runs first, and on a resumed run they would otherwise
+  // still be where the file draws them
+  if (walls_) {
+    epb_args::require_unchanged(error, modify, this, walls_id_.c_str(), walls_);
+    walls_->place(travelled(), 0.0, still_part_);
+  }
   // a mesh fix deleted and redefined since this fix was created
   for (size_t k = 0; k < mesh_ids_.size(); k++)
     if (!mesh_unchanged(k))
@@ -243,6 +272,7 @@ void FixTunnelAdvance::setup(int /*vflag*/) {
                                                                 "restart_no");
   }
   move_meshes(0.0, 0.0);
+  if (walls_) walls_->place(travelled(), 0.0, still_part_);
   wall_start_ = MPI_Wtime();
   face_at_setup_ = face_;
 }
@@ -302,6 +332,7 @@ void FixTunnelAdvance::initial_integrate(int /*vflag*/) {
   face_ += dx;
   if (std::fabs(target_ - face_) < 1e-12 * std::fmax(1.0, std::fabs(target_))) face_ = target_;
   move_meshes(dx, v_now_);
+  if (walls_) walls_->place(travelled(), v_now_, still_part_);
   if (progress_ > 0 && comm->me == 0 && update->ntimestep % progress_ == 0) report_progress();
 }
 
@@ -317,8 +348,13 @@ void FixTunnelAdvance::write_restart(FILE *fp) {
 
 void FixTunnelAdvance::restart(char *buf) {
   const double *list = reinterpret_cast<double *>(buf);
-  if (static_cast<size_t>(list[4]) != mesh_ids_.size())
-    epb_args::fail(error, this, "restart file was written with a different number of machine meshes");
+  // meshes restore their own position from the file; walls/disc2d take it
+  // from the travel, so they resume a run written with either
+  if (!walls_ && static_cast<size_t>(list[4]) != mesh_ids_.size())
+    epb_args::fail(error, this,
+                   "restart file was written with " + std::to_string(static_cast<int>(list[4])) +
+                       " machine meshes, this deck has " + std::to_string(mesh_ids_.size()) +
+                       " (a run of the wall/disc2d machine resumes only with it: -var machine segments)");
   face_start_ = list[0];
   face_ = list[1];
   placed_ = list[2] > 0.5;

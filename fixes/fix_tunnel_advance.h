@@ -12,6 +12,7 @@ FixStyle(tunnel_advance,FixTunnelAdvance)
 #ifndef LMP_FIX_TUNNEL_ADVANCE_H
 #define LMP_FIX_TUNNEL_ADVANCE_H
 
+#include <string>
 #include <vector>
 
 #include "fix.h"
@@ -50,7 +51,7 @@ class FixTunnelAdvance : public Fix {
 
  private:
   bool mesh_unchanged(size_t k) const;  // mesh fix k is still the one this fix was given
-  double self_seconds_ = 0.0;  // [s] wall time in this fix's callbacks (last vector element)
+  double self_seconds_ = 0.0;           // [s] wall time in this fix's callbacks (last vector element)
   void move_meshes(double dx, double vx);
   void clear_machine_footprint();
   void report_progress();
@@ -58,6 +59,9 @@ class FixTunnelAdvance : public Fix {
 
   std::vector<class FixMesh *> meshes_;
   std::vector<char *> mesh_ids_;
+  std::string walls_id_;  // keyword walls: the fix wall/disc2d, if the machine is one
+  class FixWallDisc2d *walls_ = nullptr;
+  int still_part_ = -1;  // the walls' part kept at rest to the soil, -1 none
   int still_mesh_ = -1;  // index in meshes_ of a lining kept at node velocity zero, -1 none
   double diameter_, axis_z_, chamber_length_;
   double face_start_;  // [m] face x when first placed

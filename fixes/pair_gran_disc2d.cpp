@@ -28,11 +28,11 @@
 #include "comm.h"
 #include "contact_model_constants.h"
 #include "domain.h"
+#include "epb_disc_law.h"
 #include "error.h"
 #include "fix.h"
 #include "fix_contact_history.h"
 #include "fix_far_field_sleep.h"
-#include "fix_property_global.h"
 #include "force.h"
 #include "group.h"
 #include "modify.h"
@@ -62,8 +62,7 @@ const int TOUCH_FLAGS =
 
 }  // namespace
 
-PairGranDisc2d::PairGranDisc2d(LAMMPS *lmp)
-    : PairGranProxy(lmp), ntypes_row_(0), announced_(false), sleep_(nullptr) {}
+PairGranDisc2d::PairGranDisc2d(LAMMPS *lmp) : PairGranProxy(lmp), announced_(false), sleep_(nullptr) {}
 
 void PairGranDisc2d::settings(int narg, char **arg) {
   if (narg != 0)
@@ -128,28 +127,21 @@ void PairGranDisc2d::require_supported_setup() {
   if (!slab_on_all) fail(error, "needs fix slab2d on group all (it computes forces in x-z only)");
 }
 
-std::vector<double> PairGranDisc2d::type_pair_matrix(const char *name) const {
-  const int nt = atom->ntypes;
-  auto *property = static_cast<FixPropertyGlobal *>(
-      modify->find_fix_property(name, "property/global", "peratomtypepair", nt, nt, STYLE));
-  std::vector<double> m(static_cast<size_t>(ntypes_row_) * ntypes_row_, 0.0);
-  for (int i = 1; i <= nt; i++)
-    for (int j = 1; j <= nt; j++) m[i * ntypes_row_ + j] = property->compute_array(i - 1, j - 1);
-  return m;
-}
-
 // Read at each run's init, as the stock model does, so that a deck that
 // redefines the friction matrix between runs is followed.
-void PairGranDisc2d::load_type_pair_matrices() {
-  ntypes_row_ = atom->ntypes + 1;
-  kn_ = type_pair_matrix("kn");
-  kt_ = type_pair_matrix("kt");
-  gamman_ = type_pair_matrix("gamman_abs");
-  gammat_ = type_pair_matrix("gammat_abs");
-  friction_ = type_pair_matrix("coefficientFriction");
-  for (double &k : kn_) k /= force->nktv2p;
-  for (double &k : kt_) k /= force->nktv2p;
-}
+void PairGranDisc2d::load_type_pair_matrices() { law_.load(modify, atom, force, STYLE); }
+
+// The arrays of one force pass.  x, v, f, omega and torque are LIGGGHTS's
+// n x 3 arrays, one contiguous block each: particle j's x is x[3 j].
+struct PairGranDisc2d::Pass {
+  const double *x, *v, *omega;
+  double *f, *torque;
+  const double *radius;
+  const int *type, *mask;
+  int nlocal, sleep_bit, addflag;
+  bool add_forces, update_history;
+  double dt;
+};
 
 void PairGranDisc2d::compute_force(int eflag, int vflag, int addflag) {
   if (eflag || vflag)
@@ -157,11 +149,50 @@ void PairGranDisc2d::compute_force(int eflag, int vflag, int addflag) {
   else
     evflag = vflag_fdotr = 0;
 
-  double **x = atom->x, **v = atom->v, **f = atom->f;
-  double **omega = atom->omega, **torque = atom->torque;
-  const double *radius = atom->radius;
-  const int *type = atom->type;
-  const int nlocal = atom->nlocal;
+  Pass p;
+  p.x = atom->nmax ? atom->x[0] : nullptr;
+  p.v = atom->nmax ? atom->v[0] : nullptr;
+  p.omega = atom->nmax ? atom->omega[0] : nullptr;
+  p.f = atom->nmax ? atom->f[0] : nullptr;
+  p.torque = atom->nmax ? atom->torque[0] : nullptr;
+  p.radius = atom->radius;
+  p.type = atom->type;
+  p.mask = atom->mask;
+  p.nlocal = atom->nlocal;
+  p.addflag = addflag;
+  p.add_forces = computeflag_ != 0;
+  p.update_history = computeflag_ && shearupdate_;
+  p.dt = update->dt;
+  // A contact between two sleepers (fix far_field_sleep) is skipped except on
+  // the fix's full passes and when contacts or the virial are output: neither
+  // particle moves, so its history would not change and its force is only
+  // read on the full passes.
+  p.sleep_bit =
+      (sleep_ && sleep_->skips_sleeping_pairs() && !addflag && !eflag && !vflag) ? sleep_->sleep_bit() : 0;
+  // the step's pass (forces and history, nothing tallied) without a test
+  // for what it does not do; the arithmetic is the same in every pass
+  const bool plain = p.add_forces && p.update_history && !evflag && !(addflag && cpl_);
+  if (plain && p.sleep_bit)
+    pass<true, true>(p);
+  else if (plain)
+    pass<false, true>(p);
+  else
+    pass<true, false>(p);
+  if (addflag && cpl_) cpl_->pair_finalize();
+}
+
+// Particle i's force and torque are summed in registers and stored once: the
+// same sums in the same order as summing into f[i] (no pair of i's list
+// writes f[i] through j), so the stock model's result to the last bit.
+template <bool SLEEP, bool PLAIN>
+void PairGranDisc2d::pass(const Pass &p) {
+  const double *x = p.x, *v = p.v, *omega = p.omega, *radius = p.radius;
+  double *f = p.f, *torque = p.torque;
+  const int *type = p.type, *mask = p.mask;
+  const int nlocal = p.nlocal;
+  const bool add_forces = PLAIN || p.add_forces;
+  const bool update_history = PLAIN || p.update_history;
+  const double dt = p.dt;
 
   const int inum = list->inum;
   const int *ilist = list->ilist;
@@ -169,37 +200,28 @@ void PairGranDisc2d::compute_force(int eflag, int vflag, int addflag) {
   int **firstneigh = list->firstneigh;
   int **first_flags = listgranhistory->firstneigh;
   double **first_hist = listgranhistory->firstdouble;
-
-  const bool add_forces = computeflag_ != 0;
-  const bool update_history = computeflag_ && shearupdate_;
-  const double dt = update->dt;
-  const int row = ntypes_row_;
-  const double *kn_m = kn_.data(), *kt_m = kt_.data(), *gn_m = gamman_.data();
-  const double *gt_m = gammat_.data(), *mu_m = friction_.data();
-  // A contact between two sleepers (fix far_field_sleep) is skipped except on
-  // the fix's full passes and when contacts or the virial are output: neither
-  // particle moves, so its history would not change and its force is only
-  // read on the full passes.
-  const int *mask = atom->mask;
-  const int sleep_bit =
-      (sleep_ && sleep_->skips_sleeping_pairs() && !addflag && !eflag && !vflag) ? sleep_->sleep_bit() : 0;
+  const int row = law_.row;
+  const double *kn_m = law_.kn.data(), *kt_m = law_.kt.data(), *gn_m = law_.gamman.data();
+  const double *gt_m = law_.gammat.data(), *mu_m = law_.friction.data();
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    const double xi = x[i][0], zi = x[i][2];
+    const double xi = x[3 * i], zi = x[3 * i + 2];
+    const double vxi = v[3 * i], vzi = v[3 * i + 2], wi = omega[3 * i + 1];
     const double radi = radius[i];
     const int irow = type[i] * row;
     const int *jlist = firstneigh[i];
     int *flags = first_flags[i];
     double *hist_i = first_hist[i];
     const int jnum = numneigh[i];
-    const bool i_asleep = (mask[i] & sleep_bit) != 0;
+    const bool i_asleep = SLEEP && (mask[i] & p.sleep_bit) != 0;
+    double fxi = f[3 * i], fzi = f[3 * i + 2], tqi_sum = torque[3 * i + 1];
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      if (i_asleep && (mask[j] & sleep_bit)) continue;
-      const double delx = xi - x[j][0];
-      const double delz = zi - x[j][2];
+      if (SLEEP && i_asleep && (mask[j] & p.sleep_bit)) continue;
+      const double delx = xi - x[3 * j];
+      const double delz = zi - x[3 * j + 2];
       const double rsq = delx * delx + delz * delz;
       const double radj = radius[j];
       const double radsum = radi + radj;
@@ -213,15 +235,15 @@ void PairGranDisc2d::compute_force(int eflag, int vflag, int addflag) {
       const double enz = delz * rinv;
 
       // surface model: relative velocity at the contact
-      const double vr1 = v[i][0] - v[j][0];
-      const double vr3 = v[i][2] - v[j][2];
+      const double vr1 = vxi - v[3 * j];
+      const double vr3 = vzi - v[3 * j + 2];
       const double vn = vr1 * enx + vr3 * enz;
       const double vt1 = vr1 - vn * enx;
       const double vt3 = vr3 - vn * enz;
       const double deltan = radsum - r;
       const double cri = radi - 0.5 * deltan;
       const double crj = radj - 0.5 * deltan;
-      const double wr2 = (cri * omega[i][1] + crj * omega[j][1]) * rinv;
+      const double wr2 = (cri * wi + crj * omega[3 * j + 1]) * rinv;
       const double vtr1 = vt1 - delz * wr2;
       const double vtr3 = vt3 + delx * wr2;
 
@@ -230,53 +252,31 @@ void PairGranDisc2d::compute_force(int eflag, int vflag, int addflag) {
 
       // tangential model: history spring, Coulomb limit, dashpot while sticking
       double *shear = &hist_i[3 * jj];
-      if (update_history) {
-        shear[0] += vtr1 * dt;
-        shear[2] += vtr3 * dt;
-        const double rsht = shear[0] * enx + shear[2] * enz;
-        shear[0] -= rsht * enx;
-        shear[2] -= rsht * enz;
-      }
-      const double shrmag = std::sqrt(shear[0] * shear[0] + shear[2] * shear[2]);
-      const double kt = kt_m[tp];
-      double Ft1 = -(kt * shear[0]);
-      double Ft3 = -(kt * shear[2]);
-      const double Ft_shear = kt * shrmag;
-      const double Ft_friction = mu_m[tp] * std::fabs(Fn);
-      if (Ft_shear > Ft_friction) {
-        if (shrmag != 0.0) {
-          const double ratio = Ft_friction / Ft_shear;
-          Ft1 *= ratio;
-          Ft3 *= ratio;
-          if (update_history) {
-            shear[0] = -Ft1 / kt;
-            shear[2] = -Ft3 / kt;
-          }
-        } else {
-          Ft1 = Ft3 = 0.0;
-        }
-      } else {
-        Ft1 -= gt_m[tp] * vtr1;
-        Ft3 -= gt_m[tp] * vtr3;
-      }
+      double Ft1, Ft3;
+      epb_disc_law::tangential(kt_m[tp], gt_m[tp], mu_m[tp], Fn, enx, enz, vtr1, vtr3, dt, update_history,
+                                 shear[0], shear[2], Ft1, Ft3);
       const double tor2 = enz * Ft1 - enx * Ft3;
       const double fx = Fn * enx + Ft1;
       const double fz = Fn * enz + Ft3;
       const double tqi = -cri * tor2;
 
       if (add_forces) {
-        f[i][0] += fx;
-        f[i][2] += fz;
-        torque[i][1] += tqi;
+        fxi += fx;
+        fzi += fz;
+        tqi_sum += tqi;
         if (j < nlocal) {
-          f[j][0] -= fx;
-          f[j][2] -= fz;
-          torque[j][1] += -crj * tor2;
+          f[3 * j] -= fx;
+          f[3 * j + 2] -= fz;
+          torque[3 * j + 1] += -crj * tor2;
         }
       }
-      if (addflag && cpl_) cpl_->add_pair(i, j, fx, 0.0, fz, 0.0, tqi, 0.0, shear, nullptr);
-      if (evflag) ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, fx, 0.0, fz, delx, 0.0, delz);
+      if (!PLAIN) {
+        if (p.addflag && cpl_) cpl_->add_pair(i, j, fx, 0.0, fz, 0.0, tqi, 0.0, shear, nullptr);
+        if (evflag) ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, fx, 0.0, fz, delx, 0.0, delz);
+      }
     }
+    f[3 * i] = fxi;
+    f[3 * i + 2] = fzi;
+    torque[3 * i + 1] = tqi_sum;
   }
-  if (addflag && cpl_) cpl_->pair_finalize();
 }

@@ -13,8 +13,7 @@ PairStyle(gran/disc2d,PairGranDisc2d)
 #ifndef EPB_PAIR_GRAN_DISC2D_H
 #define EPB_PAIR_GRAN_DISC2D_H
 
-#include <vector>
-
+#include "epb_disc_law.h"
 #include "pair_gran_proxy.h"
 
 namespace LAMMPS_NS {
@@ -30,15 +29,14 @@ class PairGranDisc2d : public PairGranProxy {
   void compute_force(int eflag, int vflag, int addflag) override;
 
  private:
+  struct Pass;
+  template <bool SLEEP, bool PLAIN>
+  void pass(const Pass &p);
   void require_supported_setup();
   void load_type_pair_matrices();
-  std::vector<double> type_pair_matrix(const char *name) const;
-
-  // per type pair, row-major over [itype * ntypes_row + jtype], types from 1
-  int ntypes_row_;
   bool announced_;                 // the kernel's one line in the log, printed at the first init
   class FixFarFieldSleep *sleep_;  // the sleeping far field, if any: its pairs may be skipped
-  std::vector<double> kn_, kt_, gamman_, gammat_, friction_;
+  epb_disc_law::Law law_;        // per type pair
 };
 
 }  // namespace LAMMPS_NS

@@ -13,7 +13,10 @@ lining, no tail void: they start at x = -travel, so that at every
 advance up to --travel they line the tunnel from the left boundary to the
 cutterhead; the box must reach that far to the left),
 cutterhead.stl (solid parts between the openings), bulkhead.stl (closes the
-chamber at its back).  See doc/machine_geometry.md.
+chamber at its back).  The machine's segments themselves, unsplit, also go
+to segments.txt (one line each: part x0 z0 x1 z1), which fix wall/disc2d
+reads: the mesh and the segment machine are one geometry.
+See doc/machine_geometry.md.
 """
 import argparse
 import math
@@ -120,6 +123,15 @@ def machine_segments(a):
     return {"shield": shield, "lining": lining, "cutterhead": cutter, "bulkhead": bulkhead}
 
 
+def write_segments(path, parts):
+    """The segments as fix wall/disc2d reads them: part x0 z0 x1 z1 [m]."""
+    lines = ["# part x0 z0 x1 z1 [m], drawn by meshes/make_meshes.py machine at advance 0"]
+    for name, segs in parts.items():
+        for (x0, z0), (x1, z1) in segs:
+            lines.append("%s %.12e %.12e %.12e %.12e" % (name, x0, z0, x1, z1))
+    path.write_text("\n".join(lines) + "\n")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="what", required=True)
@@ -155,7 +167,11 @@ def main(argv=None):
         meshes = machine_segments(a)
     for name, segs in meshes.items():
         write_stl(a.out / f"{name}.stl", name, segs, a.half_thickness, a.max_segment)
-    print(" ".join(str(a.out / f"{n}.stl") for n in meshes))
+    written = [str(a.out / f"{n}.stl") for n in meshes]
+    if a.what == "machine":
+        write_segments(a.out / "segments.txt", meshes)
+        written.append(str(a.out / "segments.txt"))
+    print(" ".join(written))
 
 
 if __name__ == "__main__":

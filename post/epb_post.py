@@ -218,6 +218,18 @@ def write_csv(path, header, rows):
         w.writerows(rows)
 
 
+def write_table(folder, name, rows):
+    """rows (dicts with the same keys, in column order) as folder/name.csv and
+    folder/name.md (a Markdown table); returns the Markdown lines."""
+    folder = pathlib.Path(folder)
+    cols = list(rows[0])
+    write_csv(folder / f"{name}.csv", cols, [[r[c] for c in cols] for r in rows])
+    md = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    md += ["| " + " | ".join(str(r[c]) for c in cols) + " |" for r in rows]
+    (folder / f"{name}.md").write_text("\n".join(md) + "\n")
+    return md
+
+
 LOOP_TIME = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", re.M)
 
 

@@ -17,6 +17,16 @@ stock one (LIGGGHTS's pair gran, -var contact stock), on the decks users run:
           histories part no more than the reference parts from itself at
           another neighbour skin (round-off growing in a chaotic flow), and
           the bookkeeping is exact on both
+  machine the machine as segments (fix wall/disc2d) against meshes
+          (wall/gran), eight discs pressed on its walls in every way the
+          tunnel has (plate faces across the meshes' seams, a spoke's face
+          and its free edge in the slot, the shield-cutterhead corner, the
+          bulkhead, lining and invert), sliding and spinning as the machine
+          advances: every disc's position, velocity, spin, force and torque
+          after 2 000 steps within 1e-12 of the column's largest value; then
+          the tunnel drive with the segment machine against the mesh one:
+          the A/B/C histories part no more than the reference from itself
+          at another skin, and the bookkeeping is exact
   ground_walls  the ground deck's container as plane walls against meshes
           (one tiny layer deposited, compacted by the plate and settled):
           the discs' final positions part no more than the reference parts
@@ -29,12 +39,12 @@ stock one (LIGGGHTS's pair gran, -var contact stock), on the decks users run:
   errors  what the fast path refuses, each in one line naming the style or
           deck, the argument and the value
 
-Both paths run with the container as meshes in the tunnel comparison (the
-walls mode compares the walls).  The kernel computes the stock model's arithmetic in the stock order, so the
+Both paths run with the container and the machine as meshes in the tunnel
+comparison (the walls and machine modes compare the walls).  The kernel computes the stock model's arithmetic in the stock order, so the
 paths are expected to agree to the last bit, not only within a tolerance; a
 difference is reported with its largest relative size.
 
-  test_contact_path.py {tunnel|walls|ground_walls|shear|slump|errors} --np N [--ground DIR]
+  test_contact_path.py {tunnel|walls|machine|ground_walls|shear|slump|errors} --np N [--ground DIR]
 """
 import filecmp
 import pathlib
@@ -46,7 +56,7 @@ import numpy as np
 from epb_testlib import DECKS, check, deck_defaults, epb_post, history, main_np, run, workdir
 
 NP = main_np()
-MODES = ("tunnel", "walls", "ground_walls", "shear", "slump", "errors")
+MODES = ("tunnel", "walls", "machine", "ground_walls", "shear", "slump", "errors")
 MODE = next((a for a in sys.argv[1:] if a in MODES), None)
 PATHS = ("stock", "fast")
 
@@ -124,7 +134,8 @@ def tunnel():
     first = {}
     for contact in PATHS:
         out = workdir(f"path_{contact}")
-        _, text = run(DECKS / "tunnel/in.tunnel", dict(case, out=out, contact=contact, walls="mesh"), np=NP, cwd=out)
+        _, text = run(DECKS / "tunnel/in.tunnel", dict(case, out=out, contact=contact, walls="mesh", machine="mesh"),
+                      np=NP, cwd=out)
         ran_on(contact, text, "tunnel")
         first[contact] = out
     dirs = [first[c] for c in PATHS]
@@ -139,7 +150,7 @@ def tunnel():
         out = workdir(f"resume_{contact}")
         shutil.copy(first["stock"] / "resume.in", out / "resume.in")
         _, text = run(DECKS / "tunnel/in.tunnel",
-                      dict(case, out=out, contact=contact, walls="mesh", resume=1,
+                      dict(case, out=out, contact=contact, walls="mesh", machine="mesh", resume=1,
                            restart_file=first["stock"] / "tunnel_end.restart", milestones=[0.6]), np=NP, cwd=out)
         ran_on(contact, text, "tunnel resumed")
         second[contact] = out
@@ -149,28 +160,62 @@ def tunnel():
         shutil.rmtree(d)
 
 
-def walls():
+def drives_part(variants, what):
+    """The tiny drive with each variant's variables; the first two are the
+    reference and the reference at a skin 1.1x (the round-off floor), the
+    others must part from the reference no more than 3x that floor."""
     case = tiny_drive()
-    skin, = deck_defaults("skin")
     runs = {}
-    for name, extra in (("mesh", {"walls": "mesh"}), ("mesh, skin x1.1", {"walls": "mesh", "skin": 1.1 * skin}),
-                        ("planes", {"walls": "planes"})):
-        out = workdir("walls")
+    for name, extra in variants:
+        out = workdir(what)
         run(DECKS / "tunnel/in.tunnel", dict(case, out=out, **extra), np=NP, cwd=out)
         runs[name] = history(out)
         shutil.rmtree(out)
     for name, rows in runs.items():
         bad = sum(1 for r in rows if r["accounted"] != r["initial"])
-        check(bad == 0, f"rows where present + removed != initial (container {name})", 0, bad)
+        check(bad == 0, f"rows where present + removed != initial ({what} {name})", 0, bad)
 
     def parting(a, b):
         return max(abs(x[k] - y[k]) for x, y in zip(a, b) for k in ("ax", "az", "bx", "bz", "cx", "cz"))
-    floor = parting(runs["mesh"], runs["mesh, skin x1.1"])
-    got = parting(runs["mesh"], runs["planes"])
-    check(len(runs["planes"]) == len(runs["mesh"]), "history rows, planes against meshes", len(runs["mesh"]),
-          len(runs["planes"]))
-    check(got <= 3 * floor + 1e-9, "largest A/B/C difference [m], container planes against meshes",
-          f"<= 3 x the skin floor {floor:.3g} + 1e-9", f"{got:.3g}")
+    names = list(runs)
+    floor = parting(runs[names[0]], runs[names[1]])
+    for name in names[2:]:
+        got = parting(runs[names[0]], runs[name])
+        check(len(runs[name]) == len(runs[names[0]]), f"history rows, {what} {name} against {names[0]}",
+              len(runs[names[0]]), len(runs[name]))
+        check(got <= 3 * floor + 1e-9, f"largest A/B/C difference [m], {what} {name} against {names[0]}",
+              f"<= 3 x the skin floor {floor:.3g} + 1e-9", f"{got:.3g}")
+
+
+def walls():
+    skin, = deck_defaults("skin")
+    mesh = {"walls": "mesh", "machine": "mesh"}
+    drives_part([("mesh", mesh), ("mesh, skin x1.1", dict(mesh, skin=1.1 * skin)),
+                 ("planes", {"walls": "planes", "machine": "mesh"})], "container")
+
+
+def machine():
+    columns = ("x", "z", "vx", "vz", "omegay", "fx", "fz", "tqy")
+    ends = {}
+    for kind in ("mesh", "segments"):
+        out = workdir(f"machine_{kind}")
+        run(DECKS.parent / "tests/decks/machine_walls.in",
+            {"decks": DECKS, "out": out, "python": sys.executable, "machine": kind, "steps": 2000}, np=NP, cwd=out)
+        rows = [l.split() for l in (out / "discs.dump").read_text().splitlines()[9:]]
+        ends[kind] = np.array(sorted([[float(v) for v in r] for r in rows]))
+        shutil.rmtree(out)
+    check(ends["mesh"].shape == ends["segments"].shape == (8, 9), "discs at the end, meshes and segments",
+          "8 each", f"{len(ends['mesh'])}, {len(ends['segments'])}")
+    for k, name in enumerate(columns, start=1):
+        a, b = ends["mesh"][:, k], ends["segments"][:, k]
+        scale = max(np.max(np.abs(a)), 1e-300)
+        worst = float(np.max(np.abs(a - b))) / scale
+        check(worst <= 1e-12, f"{name} of the discs, segments against meshes ({NP} rank(s))",
+              "<= 1e-12 of the largest value", f"{worst:.3g}")
+    skin, = deck_defaults("skin")
+    mesh = {"walls": "planes", "machine": "mesh"}
+    drives_part([("mesh", mesh), ("mesh, skin x1.1", dict(mesh, skin=1.1 * skin)),
+                 ("segments", {"walls": "planes", "machine": "segments"})], "machine")
 
 
 def ground_walls():
@@ -251,4 +296,4 @@ def errors():
 if __name__ == "__main__":
     if MODE is None:
         sys.exit(f"test_contact_path.py: give a mode, one of {', '.join(MODES)}")
-    {"tunnel": tunnel, "walls": walls, "ground_walls": ground_walls, "shear": shear, "slump": slump, "errors": errors}[MODE]()
+    {"tunnel": tunnel, "walls": walls, "machine": machine, "ground_walls": ground_walls, "shear": shear, "slump": slump, "errors": errors}[MODE]()

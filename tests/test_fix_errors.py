@@ -43,12 +43,35 @@ FIXES = {
                                        "cap_depth": ("nonneg", "0.05"), "every": ("int1", "10"),
                                        "mode": ("word:zone|sticky", "zone"), "cap": ("word:circle|ellipse", "circle")},
                         "MACHINE"),
+    # MESHDIR: the machine meshes' folder (make_machine_meshes), put in at run time
+    "wall/disc2d": ("file MESHDIR/segments.txt", {"type": ("int1", "4")}, ""),
     "far_field_sleep": ("tunnel tbm distance 0.05", {"still": ("pos", "0.0001"), "window": ("int1", "1000"),
                                                      "every": ("int1", "50"), "force": ("pos", "2")}, "MACHINE"),
 }
 
 # whole-line faults: (style, line, expected message) beyond the per-keyword table
 LINE_FAULTS = [
+    ("wall/disc2d", "fix bad all wall/disc2d type 4",
+     "missing required keyword 'file' (segments.txt of make_meshes.py machine)"),
+    ("wall/disc2d", "fix bad all wall/disc2d file MESHDIR/segments.txt",
+     "missing required keyword 'type' (the walls' atom type)"),
+    ("wall/disc2d", "fix bad all wall/disc2d file MESHDIR/segments.txt type 7", "'type' 7 > atom types 4"),
+    ("wall/disc2d", "fix bad all wall/disc2d file /nonexistent/segments.txt type 4",
+     "cannot read 'file' /nonexistent/segments.txt"),
+    ("wall/disc2d", "fix bad all wall/disc2d file MESHDIR/shield.stl type 4",
+     "'file' MESHDIR/shield.stl line 1: expected 'part x0 z0 x1 z1', got 'solid shield'"),
+    ("wall/disc2d", "fix bad all wall/disc2d file MESHDIR/segments.txt type 4 parts 2 shield cutterhead",
+     "'file' MESHDIR/segments.txt line 8 draws part 'bulkhead', which 'parts' does not list"),
+    ("wall/disc2d", "fix bad all wall/disc2d file MESHDIR/segments.txt type 4 parts 4 shield cutterhead bulkhead nose",
+     "'parts' names 'nose', which 'file'"),
+    ("wall/disc2d", "fix bad all wall/disc2d file MESHDIR/segments.txt type 4 parts 2 shield shield",
+     "'parts' lists 'shield' twice"),
+    ("tunnel_advance", "fix bad all tunnel_advance diameter 0.1 axis_z 0 chamber 0.02 face 0.05",
+     "missing required keyword 'meshes' or 'walls' (the machine's walls)"),
+    ("tunnel_advance", "fix bad all tunnel_advance walls shield diameter 0.1 axis_z 0 chamber 0.02 face 0.05",
+     "'walls' fix 'shield' is style mesh/surface, expected wall/disc2d"),
+    ("tunnel_advance", "fix bad all tunnel_advance walls tbm meshes 1 shield diameter 0.1 axis_z 0 chamber 0.02 face 0.05",
+     "'meshes' and 'walls' both given: the machine is drawn one way"),
     ("tunnel_advance", "fix bad all tunnel_advance meshes 1 nomesh diameter 0.1 axis_z 0 chamber 0.02 face 0.05",
      "'meshes' names no fix: 'nomesh'"),
     ("tunnel_advance", "fix bad all tunnel_advance meshes 2 shield shield diameter 0.1 axis_z 0 chamber 0.02 face 0.05",
@@ -81,7 +104,7 @@ LINE_FAULTS = [
     ("chamber_delete", "fix bad all chamber_delete tunnel tbm mode solid", "mode solid needs keyword 'porosity'"),
     ("chamber_delete", "fix bad all chamber_delete tunnel tbm porosity 1", "porosity 1 must be below 1"),
     ("chamber_delete", "fix bad all chamber_delete tunnel tbm mode pressure pressure 1e4 bulkhead shield",
-     "'bulkhead' fix 'shield' is style mesh/surface, expected mesh/surface/stress"),
+     "'bulkhead' fix 'shield' is style mesh/surface, expected mesh/surface/stress or wall/disc2d"),
     ("region_friction", "fix bad all region_friction tunnel tbm soil_type 2 cond_type 2", "'soil_type' and 'cond_type' are both 2"),
     ("region_friction", "fix bad all region_friction tunnel tbm cond_type 7", "'cond_type' 7 > atom types 4"),
     ("region_friction", "fix bad all region_friction cap circle", "missing required keyword 'tunnel'"),
@@ -415,12 +438,13 @@ def main():
     n, failures = 0, []
     for style, line, want, prelude in cases():
         n += 1
+        line = line.replace("MESHDIR", str(mesh))
         variables = {"fixline": line, "meshdir": mesh}
         if prelude:
             variables["prelude"] = machine
         rc, text = run(DECK, variables, np=NP, timeout=60, expect_ok=False)
         errors = [l for l in text.splitlines() if l.startswith("ERROR")]
-        expected = f"fix {style} bad: {want}"
+        expected = f"fix {style} bad: {want}".replace("MESHDIR", str(mesh))
         got = errors[0] if errors else "(no ERROR line; rc %d)" % rc
         if rc == 0 or not errors or not got.startswith(f"ERROR: {expected}") or "Segmentation" in text:
             failures.append(f"[{line}] expected rc != 0 and 'ERROR: {expected}', got rc {rc}: {got}")

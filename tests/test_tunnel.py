@@ -102,6 +102,13 @@ def invariants():
     check(outside == 0, "conditioned particles outside bulkhead..cap tip", 0, outside)
     vtk_matches_dump(out, "0.6")
     pvd_lists_milestones(out, CASE["milestones"])
+    # chamber_delete and region_friction check every 50 steps; a check that
+    # removes nothing forces no neighbour build (each did, at every check)
+    runs = [(int(s_), int(b)) for s_, b in re.findall(r"for (\d+) steps with \d+ atoms.*?\n(?:.*\n)*?Neighbor list builds = (\d+)", text)]
+    steps = sum(s_ for s_, _ in runs)
+    builds = sum(b for _, b in runs)
+    check(steps > 0 and builds <= 0.5 * steps / 50, f"neighbour builds over the drive's {steps} steps ({NP} rank(s))",
+          f"<= half the {steps // 50} checks", builds)
     # the prescribed rates: gross (speed x D) and solid ((1 - n) speed x D)
     for mode, per_metre, ratio_range in (("rate", s["diameter"], (1.1, 10.0)),
                                          ("solid", (1 - s["porosity"]) * s["diameter"], (0.0, 1.1))):
