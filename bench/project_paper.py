@@ -17,6 +17,10 @@ kn 1.5e8 N/m).  Beyond 2 ranks nothing was measured here: the N-core line
 assumes the 2-rank efficiency holds (stated in the table), an upper bound on
 speed for a 2D slab whose ranks exchange one boundary each.
 
+--step-speed CSV (bench/step_speed.py's table, run with --np 1,2) does the same
+for each variant measured on both rank counts (e.g. the medium tunnel: an
+earlier commit's default path and this build's).
+
 --contact-path CSV (bench/contact_path.py's table) replaces --ladders and
 --ranks / --peers: the tunnel scene's rate on 1 rank and its 1 -> 2 rank
 speed-up, for the stock and the fast contact path, each projected.
@@ -122,6 +126,8 @@ def main(argv=None):
     src.add_argument("--contact-path", type=pathlib.Path, help="contact_path.csv of bench/contact_path.py")
     src.add_argument("--ranks", type=pathlib.Path, help="CSV of a tunnel ranks ladder (error_vs_time.py --lever ranks)")
     src.add_argument("--peers", type=pathlib.Path, help="peers.csv of bench/peers/peers.py")
+    src.add_argument("--step-speed", type=pathlib.Path,
+                     help="step_speed.csv of bench/step_speed.py run with --np 1,2 (each variant projected)")
     ap.add_argument("--settings", nargs="+", required=True, help="NAME:dt_frac=X,rate=Y (rate x 0.1 m/s)")
     ap.add_argument("--cores", default="2,16")
     ap.add_argument("--out", type=pathlib.Path, default=None, help="CSV (default: beside --ranks / --peers)")
@@ -135,6 +141,9 @@ def main(argv=None):
     if a.contact_path:
         sources = contact_path_rates(a.contact_path)
         eff_file = a.contact_path
+    elif a.step_speed:
+        sources = step_speed_rates(a.step_speed)
+        eff_file = a.step_speed
     else:
         if not a.ladders:
             sys.exit("project_paper.py: --ladders is needed with --ranks or --peers")
@@ -191,6 +200,23 @@ def contact_path_rates(path):
         rate1 = float(by_ranks[1][f"{p}_Mps"]) * 1e6
         eff = float(by_ranks[2][f"{p}_Mps"]) * 1e6 / rate1 / 2
         out.append((f" ({p} path)", rate1, eff, "tunnel, contact_path.py", f"{by_ranks[1]['particles']} particles"))
+    return out
+
+
+def step_speed_rates(path):
+    """(label, rate per rank, 2-rank efficiency, source, note) for each variant
+    of bench/step_speed.py's table measured on 1 and 2 ranks."""
+    with open(path) as f:
+        rows = [r for r in csv.DictReader(f) if r["variant"] != "stick"]
+    by = {(r["variant"], int(r["ranks"])): r for r in rows}
+    out = []
+    for v in dict.fromkeys(r["variant"] for r in rows):
+        if (v, 1) in by and (v, 2) in by:
+            rate1 = float(by[(v, 1)]["Mps_median"]) * 1e6
+            eff = float(by[(v, 2)]["Mps_median"]) * 1e6 / rate1 / 2
+            out.append((f" ({v})", rate1, eff, "tunnel, step_speed.py", f"{by[(v, 1)]['particles']} particles"))
+    if not out:
+        sys.exit(f"project_paper.py: --step-speed {path} needs a variant measured on 1 and 2 ranks (--np 1,2)")
     return out
 
 
