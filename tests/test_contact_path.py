@@ -26,7 +26,8 @@ stock one (LIGGGHTS's pair gran, -var contact stock), on the decks users run:
           after 2 000 steps within 1e-12 of the column's largest value; then
           the tunnel drive with the segment machine against the mesh one:
           the A/B/C histories part no more than the reference from itself
-          at another skin, and the bookkeeping is exact
+          at another skin, and the bookkeeping is exact; a mesh machine's
+          restart resumed with segments, the reverse refused in one line
   ground_walls  the ground deck's container as plane walls against meshes
           (one tiny layer deposited, compacted by the plate and settled):
           the discs' final positions part no more than the reference parts
@@ -216,6 +217,32 @@ def machine():
     mesh = {"walls": "planes", "machine": "mesh"}
     drives_part([("mesh", mesh), ("mesh, skin x1.1", dict(mesh, skin=1.1 * skin)),
                  ("segments", {"walls": "planes", "machine": "segments"})], "machine")
+    resumed_across_machines()
+
+
+def resumed_across_machines():
+    """A mesh machine's restart resumes with the segments (their place is the
+    travel); a segment machine's cannot resume with meshes (they would stay
+    where the file draws them) and is refused in one line."""
+    case = tiny_drive()
+    for first, then, ok in (("mesh", "segments", True), ("segments", "mesh", False)):
+        out = workdir(f"machine_resume_{first}")
+        run(DECKS / "tunnel/in.tunnel", dict(case, out=out, machine=first), np=NP, cwd=out)
+        shutil.copy(out / "tunnel_end.restart", out / "mid.restart")
+        rc, text = run(DECKS / "tunnel/in.tunnel",
+                       dict(case, out=out, machine=then, resume=1, restart_file=out / "mid.restart", milestones=[0.6]),
+                       np=NP, cwd=out, expect_ok=False)
+        if ok:
+            rows = history(out)
+            check(rc == 0 and rows[-1]["accounted"] == rows[-1]["initial"],
+                  f"a {first} machine's restart resumed with {then}, to 0.6 m", "exit 0, every particle accounted",
+                  f"exit {rc}, {rows[-1]['accounted']} of {rows[-1]['initial']}")
+        else:
+            lines = [l for l in text.splitlines() if l.startswith("ERROR")]
+            want = "restart file was written with 0 machine meshes, this deck has 4"
+            check(rc != 0 and lines and want in lines[0], f"a {first} machine's restart resumed with {then}",
+                  f"ERROR: ... {want} ...", lines[0] if lines else f"exit {rc}, no ERROR line")
+        shutil.rmtree(out)
 
 
 def ground_walls():
