@@ -105,7 +105,7 @@ FixWallDisc2d::FixWallDisc2d(LAMMPS *lmp, int narg, char **arg)
   FixWallDisc2d::grow_arrays(atom->nmax);  // this class's: called from the constructor
   atom->add_callback(0);
   atom->add_callback(1);
-  for (int i = 0; i < atom->nlocal; i++) set_arrays(i);
+  for (int i = 0; i < atom->nlocal; i++) FixWallDisc2d::set_arrays(i);  // this class's, as grow_arrays
 }
 
 FixWallDisc2d::~FixWallDisc2d() {
@@ -295,7 +295,7 @@ void FixWallDisc2d::post_force(int /*vflag*/) {
     double *shear = shear_of(i, c.seg);  // [0] x, [1] z
     double Ft1, Ft3;
     epb_disc_law::tangential(law_.kt[tp], law_.gammat[tp], law_.friction[tp], Fn, enx, enz, vtr1, vtr3, dt,
-                               update_history, shear[0], shear[1], Ft1, Ft3);
+                             update_history, shear[0], shear[1], Ft1, Ft3);
     const double tor2 = enz * Ft1 - enx * Ft3;
     const double fx = Fn * enx + Ft1;
     const double fz = Fn * enz + Ft3;
