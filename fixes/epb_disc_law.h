@@ -61,8 +61,9 @@ inline bool surely_sticks(double kt, double shear_sq, double friction) {
 // turned into the contact plane (when `update`); the spring force -kt shear
 // limited by friction |Fn| (the shear rescaled to the limit when `update`),
 // the dashpot -gammat vtr while sticking.  The force goes to (Ft1, Ft3).
-inline void tangential(double kt, double gammat, double friction, double Fn, double enx, double enz, double vtr1,
-                       double vtr3, double dt, bool update, double &s1, double &s3, double &Ft1, double &Ft3) {
+inline void tangential(double kt, double gammat, double friction, double Fn, double enx, double enz,
+                       double vtr1, double vtr3, double dt, bool update, double &s1, double &s3, double &Ft1,
+                       double &Ft3) {
   if (update) {
     s1 += vtr1 * dt;
     s3 += vtr3 * dt;

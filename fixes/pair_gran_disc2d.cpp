@@ -254,7 +254,7 @@ void PairGranDisc2d::pass(const Pass &p) {
       double *shear = &hist_i[3 * jj];
       double Ft1, Ft3;
       epb_disc_law::tangential(kt_m[tp], gt_m[tp], mu_m[tp], Fn, enx, enz, vtr1, vtr3, dt, update_history,
-                                 shear[0], shear[2], Ft1, Ft3);
+                               shear[0], shear[2], Ft1, Ft3);
       const double tor2 = enz * Ft1 - enx * Ft3;
       const double fx = Fn * enx + Ft1;
       const double fz = Fn * enz + Ft3;

@@ -36,7 +36,7 @@ class PairGranDisc2d : public PairGranProxy {
   void load_type_pair_matrices();
   bool announced_;                 // the kernel's one line in the log, printed at the first init
   class FixFarFieldSleep *sleep_;  // the sleeping far field, if any: its pairs may be skipped
-  epb_disc_law::Law law_;        // per type pair
+  epb_disc_law::Law law_;          // per type pair
 };
 
 }  // namespace LAMMPS_NS
