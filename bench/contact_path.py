@@ -22,7 +22,6 @@ reports the log's balance (Nlocal min and max over ranks) and density
 """
 import argparse
 import pathlib
-import re
 import statistics
 import subprocess
 import sys
@@ -32,9 +31,6 @@ ROOT = HERE.parent
 sys.path.insert(0, str(ROOT / "post"))
 import epb_post  # noqa: E402
 
-LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
-NLOCAL = re.compile(r"Nlocal:\s+(\S+) ave (\S+) max (\S+) min")
-NEIGHS = re.compile(r"Ave neighs/atom = (\S+)")
 PATHS = ("stock", "fast")
 
 
@@ -58,15 +54,7 @@ def measure(a, scene, path, np):
     text = p.stdout + p.stderr
     if p.returncode != 0:
         sys.exit(f"contact_path.py: {scene} on the {path} path, {np} rank(s), failed ({out}):\n{text[-1500:]}")
-    loops = [(float(t), int(s), int(n)) for t, _, s, n in LOOP.findall(text) if int(s) > 0]
-    seconds = sum(t for t, _, _ in loops)
-    particle_steps = sum(s * n for _, s, n in loops)
-    nloc = NLOCAL.findall(text)
-    neighs = NEIGHS.findall(text)
-    return {"rate": particle_steps / seconds / 1e6, "seconds": seconds, "particles": loops[-1][2],
-            "nlocal_min": float(nloc[-1][2]) if nloc else float("nan"),
-            "nlocal_max": float(nloc[-1][1]) if nloc else float("nan"),
-            "neighs": float(neighs[-1]) if neighs else float("nan")}
+    return epb_post.run_rate(text)
 
 
 def main(argv=None):

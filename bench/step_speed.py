@@ -40,9 +40,6 @@ ROOT = HERE.parent
 sys.path.insert(0, str(ROOT / "post"))
 import epb_post  # noqa: E402
 
-LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
-NLOCAL = re.compile(r"Nlocal:\s+(\S+) ave (\S+) max (\S+) min")
-NEIGHS = re.compile(r"Ave neighs/atom = (\S+)")
 STICK = re.compile(r"(\d+) discs, (\d+) steps, dt \S+ s: ([0-9.]+) s, ([0-9.]+) M particle-steps/s, ([0-9.]+) contacts/disc")
 VARIANTS = ("stock", "baseline", "machine_mesh", "default")
 EMBED = 0.3  # decks/tunnel/in.tunnel's launch face position (prototype m)
@@ -67,13 +64,9 @@ def measure_tunnel(a, variant, np):
     text = p.stdout + p.stderr
     if p.returncode != 0:
         sys.exit(f"step_speed.py: the {variant} variant failed ({out}):\n{text[-1500:]}")
-    loops = [(float(t), int(s), int(n)) for t, _, s, n in LOOP.findall(text) if int(s) > 0]
-    seconds = sum(t for t, _, _ in loops)
-    particle_steps = sum(s * n for _, s, n in loops)
-    nloc, neighs = NLOCAL.findall(text), NEIGHS.findall(text)
-    return {"rate": particle_steps / seconds / 1e6, "seconds": seconds, "particles": loops[-1][2],
-            "nlocal": f"{nloc[-1][2]}..{nloc[-1][1]}" if nloc else "-",
-            "neighs": float(neighs[-1]) if neighs else float("nan")}
+    m = epb_post.run_rate(text)
+    m["nlocal"] = f"{m['nlocal_min']:g}..{m['nlocal_max']:g}"
+    return m
 
 
 def measure_stick(a):

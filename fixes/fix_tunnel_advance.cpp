@@ -271,8 +271,7 @@ void FixTunnelAdvance::setup(int /*vflag*/) {
       p.addElementProperty<MultiVectorContainer<double, 3, 3> >("v", "comm_none", "frame_general",
                                                                 "restart_no");
   }
-  move_meshes(0.0, 0.0);
-  if (walls_) walls_->place(travelled(), 0.0, still_part_);
+  move_meshes(0.0, 0.0);  // the walls' fix was placed at rest in init
   wall_start_ = MPI_Wtime();
   face_at_setup_ = face_;
 }

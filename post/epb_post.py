@@ -247,6 +247,24 @@ def loop_times(text):
     return [(float(t), int(n), int(k), int(a)) for t, n, k, a in LOOP_TIME.findall(text)]
 
 
+NLOCAL = re.compile(r"Nlocal:\s+(\S+) ave (\S+) max (\S+) min")
+NEIGHS = re.compile(r"Ave neighs/atom = (\S+)")
+
+
+def run_rate(text):
+    """A benchmark run's speed from its LIGGGHTS output: particle-steps per
+    second over its timed runs (start-up and runs of no steps excluded), and
+    what says what the rate means, the last run's particles, the ranks'
+    particle counts (Nlocal min, max) and neighbours per atom."""
+    loops = [(t, k, a) for t, _, k, a in loop_times(text) if k > 0]
+    seconds = sum(t for t, _, _ in loops)
+    nloc, neighs = NLOCAL.findall(text), NEIGHS.findall(text)
+    return {"rate": sum(k * a for _, k, a in loops) / seconds / 1e6, "seconds": seconds, "particles": loops[-1][2],
+            "nlocal_min": float(nloc[-1][2]) if nloc else float("nan"),
+            "nlocal_max": float(nloc[-1][1]) if nloc else float("nan"),
+            "neighs": float(neighs[-1]) if neighs else float("nan")}
+
+
 def read_rows(path):
     """A CSV with a header as a list of {column: text} rows (the reports'
     tables, read as written)."""
