@@ -89,36 +89,43 @@ void FixNveDisc2d::kick_factors() {
   }
 }
 
+// LIGGGHTS's per-atom n x 3 arrays are one block each (x[0] is its start):
+// indexed flat, a particle's values are read without the row pointers.
 void FixNveDisc2d::initial_integrate(int /*vflag*/) {
-  double **x = atom->x, **v = atom->v, **f = atom->f, **omega = atom->omega, **torque = atom->torque;
+  if (atom->nlocal == 0) return;
+  double *x = atom->x[0], *v = atom->v[0], *omega = atom->omega[0];
+  const double *f = atom->f[0], *torque = atom->torque[0];
   const int *mask = atom->mask;
   const int nlocal = igroup == atom->firstgroup ? atom->nfirst : atom->nlocal;
   if (static_cast<int>(dtfm_.size()) != atom->nlocal) kick_factors();
+  const double *dtfm = dtfm_.data(), *dtirotate = dtirotate_.data();
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    v[i][0] += dtfm_[i] * f[i][0];
-    v[i][2] += dtfm_[i] * f[i][2];
-    omega[i][1] += dtirotate_[i] * torque[i][1];
-    x[i][0] += dtv_ * v[i][0];
-    x[i][2] += dtv_ * v[i][2];
+    v[3 * i] += dtfm[i] * f[3 * i];
+    v[3 * i + 2] += dtfm[i] * f[3 * i + 2];
+    omega[3 * i + 1] += dtirotate[i] * torque[3 * i + 1];
+    x[3 * i] += dtv_ * v[3 * i];
+    x[3 * i + 2] += dtv_ * v[3 * i + 2];
   }
 }
 
 void FixNveDisc2d::final_integrate() {
-  double **v = atom->v, **f = atom->f, **omega = atom->omega, **torque = atom->torque;
+  if (atom->nlocal == 0) return;
+  double *v = atom->v[0], *f = atom->f[0], *omega = atom->omega[0], *torque = atom->torque[0];
   const int *mask = atom->mask;
   const int nlocal = igroup == atom->firstgroup ? atom->nfirst : atom->nlocal;
   if (static_cast<int>(dtfm_.size()) != atom->nlocal) kick_factors();
+  const double *dtfm = dtfm_.data(), *dtirotate = dtirotate_.data();
   const double scale = slab_ ? slab_->torque_scale() : 1.0;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     if (slab_) {  // fix slab2d's completion of the step's force (FixSlab2d::complete_force)
-      f[i][1] = 0.0;
-      torque[i][0] = torque[i][2] = 0.0;
-      torque[i][1] *= scale;
+      f[3 * i + 1] = 0.0;
+      torque[3 * i] = torque[3 * i + 2] = 0.0;
+      torque[3 * i + 1] *= scale;
     }
-    v[i][0] += dtfm_[i] * f[i][0];
-    v[i][2] += dtfm_[i] * f[i][2];
-    omega[i][1] += dtirotate_[i] * torque[i][1];
+    v[3 * i] += dtfm[i] * f[3 * i];
+    v[3 * i + 2] += dtfm[i] * f[3 * i + 2];
+    omega[3 * i + 1] += dtirotate[i] * torque[3 * i + 1];
   }
 }
