@@ -44,6 +44,15 @@ struct Law {
     for (double &k : kn) k /= force->nktv2p;
     for (double &k : kt) k /= force->nktv2p;
   }
+  // whether every type pair has the same springs and dampings (the decks'
+  // types differ in friction only)
+  bool uniform_springs_and_damping() const {
+    for (int i = 1; i < row; i++)
+      for (int j = 1; j < row; j++)
+        for (const std::vector<double> *m : {&kn, &kt, &gamman, &gammat})
+          if ((*m)[i * row + j] != (*m)[row + 1]) return false;
+    return true;
+  }
 };
 
 // Whether a contact sticks (kt |shear| <= mu |Fn|), decided without the

@@ -22,6 +22,9 @@
 
 #include <cmath>
 #include <cstring>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 #include <string>
 
 #include "atom.h"
@@ -84,6 +87,9 @@ void PairGranDisc2d::init_granular() {
   PairGranProxy::init_granular();
   require_supported_setup();
   load_type_pair_matrices();
+  // Neighbor::init counts the builds from 0 again: a stream kept from an
+  // earlier run could match the new count
+  stream_built_ = -1;
   sleep_ = static_cast<FixFarFieldSleep *>(modify->find_fix_style("far_field_sleep", 0));
   if (comm->me == 0 && !announced_) {
     announced_ = true;  // once: decks run many short runs (settling loops)
@@ -172,8 +178,11 @@ void PairGranDisc2d::compute_force(int eflag, int vflag, int addflag) {
   // the step's pass (forces and history, nothing tallied) without a test
   // for what it does not do; the arithmetic is the same in every pass
   const bool plain = p.add_forces && p.update_history && !evflag && !(addflag && cpl_);
-  if (plain && p.sleep_bit)
-    pass<true, true>(p);
+  if (plain && p.sleep_bit) pass<true, true>(p);
+#ifdef __SSE2__
+  else if (plain && law_.uniform_springs_and_damping())
+    paired_pass(p);
+#endif
   else if (plain)
     pass<false, true>(p);
   else
@@ -280,3 +289,153 @@ void PairGranDisc2d::pass(const Pass &p) {
     torque[3 * i + 1] = tqi_sum;
   }
 }
+
+#ifdef __SSE2__
+namespace {
+
+// Two contacts in the two lanes of an SSE2 register, every operation the
+// scalar one lane by lane (IEEE: each lane rounds as the scalar operation
+// does; SSE2 has no fused multiply-add), so the result is the scalar loop's
+// to the last bit.  A contact's arithmetic is one long chain of dependent
+// operations; two chains side by side fill the time each one waits.
+inline __m128d gather(const double *a, int stride, int ja, int jb, int k) {
+  return _mm_set_pd(a[stride * jb + k], a[stride * ja + k]);
+}
+inline double lane(__m128d v, int l) { return l ? _mm_cvtsd_f64(_mm_unpackhi_pd(v, v)) : _mm_cvtsd_f64(v); }
+const __m128d SIGN = _mm_set1_pd(-0.0);
+inline __m128d neg(__m128d a) { return _mm_xor_pd(a, SIGN); }
+
+}  // namespace
+
+// The step's plain pass (forces and history, nothing tallied, no sleepers)
+// with kn, kt and both dampings the same for every type pair: the whole
+// list as one stream of neighbour entries, two at a time (a row has two or
+// three neighbours: rows alone would leave lanes empty).  Each lane's
+// results are added to i, to j and to the history in the scalar loop's order.
+void PairGranDisc2d::paired_pass(const Pass &p) {
+  const double *x = p.x, *v = p.v, *omega = p.omega, *radius = p.radius;
+  double *f = p.f, *torque = p.torque;
+  const int *type = p.type;
+  const int nlocal = p.nlocal;
+  int **first_flags = listgranhistory->firstneigh;
+  double **first_hist = listgranhistory->firstdouble;
+  if (stream_built_ != neighbor->ncalls || stream_list_ != list->ilist) build_stream();
+  const int n = static_cast<int>(stream_i_.size());
+  const int *si = stream_i_.data(), *sj = stream_j_.data(), *sk = stream_k_.data();
+  const int row = law_.row;
+  const double *mu_m = law_.friction.data();
+  const double kn = law_.kn[row + 1], kt = law_.kt[row + 1];
+  const __m128d KN = _mm_set1_pd(kn), KT = _mm_set1_pd(kt), NEG_GN = _mm_set1_pd(-law_.gamman[row + 1]);
+  const __m128d GT = _mm_set1_pd(law_.gammat[row + 1]), DT = _mm_set1_pd(p.dt), HALF = _mm_set1_pd(0.5);
+  const __m128d KT2 = _mm_set1_pd(kt * kt), MARGIN = _mm_set1_pd(1.0 - 1e-10), ZERO = _mm_setzero_pd();
+
+  for (int e = 0; e < n; e += 2) {
+    // an odd stream's last entry fills both lanes; the second is dropped
+    const int eb = e + 1 < n ? e + 1 : e;
+    const int ia = si[e], ib = si[eb], ja = sj[e], jb = sj[eb];
+    const __m128d radi = gather(radius, 1, ia, ib, 0), radj = gather(radius, 1, ja, jb, 0);
+    const __m128d delx = _mm_sub_pd(gather(x, 3, ia, ib, 0), gather(x, 3, ja, jb, 0));
+    const __m128d delz = _mm_sub_pd(gather(x, 3, ia, ib, 2), gather(x, 3, ja, jb, 2));
+    const __m128d rsq = _mm_add_pd(_mm_mul_pd(delx, delx), _mm_mul_pd(delz, delz));
+    const __m128d radsum = _mm_add_pd(radi, radj);
+    int touch = _mm_movemask_pd(_mm_cmplt_pd(rsq, _mm_mul_pd(radsum, radsum)));
+    if (eb == e) touch &= 1;
+    if (!touch) continue;  // history kept as the stock loop keeps it
+
+    const __m128d r = _mm_sqrt_pd(rsq);
+    const __m128d rinv = _mm_div_pd(_mm_set1_pd(1.0), r);
+    const __m128d enx = _mm_mul_pd(delx, rinv), enz = _mm_mul_pd(delz, rinv);
+    // surface model: relative velocity at the contact
+    const __m128d vr1 = _mm_sub_pd(gather(v, 3, ia, ib, 0), gather(v, 3, ja, jb, 0));
+    const __m128d vr3 = _mm_sub_pd(gather(v, 3, ia, ib, 2), gather(v, 3, ja, jb, 2));
+    const __m128d vn = _mm_add_pd(_mm_mul_pd(vr1, enx), _mm_mul_pd(vr3, enz));
+    const __m128d vt1 = _mm_sub_pd(vr1, _mm_mul_pd(vn, enx)), vt3 = _mm_sub_pd(vr3, _mm_mul_pd(vn, enz));
+    const __m128d deltan = _mm_sub_pd(radsum, r);
+    const __m128d cri = _mm_sub_pd(radi, _mm_mul_pd(HALF, deltan));
+    const __m128d crj = _mm_sub_pd(radj, _mm_mul_pd(HALF, deltan));
+    const __m128d wr2 = _mm_mul_pd(_mm_add_pd(_mm_mul_pd(cri, gather(omega, 3, ia, ib, 1)),
+                                              _mm_mul_pd(crj, gather(omega, 3, ja, jb, 1))),
+                                   rinv);
+    const __m128d vtr1 = _mm_sub_pd(vt1, _mm_mul_pd(delz, wr2));
+    const __m128d vtr3 = _mm_add_pd(vt3, _mm_mul_pd(delx, wr2));
+    // normal model: spring and dashpot
+    const __m128d Fn = _mm_add_pd(_mm_mul_pd(NEG_GN, vn), _mm_mul_pd(KN, deltan));
+    // tangential model (epb_disc_law::tangential, lane by lane)
+    double *sa = first_hist[ia] + 3 * sk[e], *sb = first_hist[ib] + 3 * sk[eb];
+    __m128d s1 = _mm_add_pd(_mm_set_pd(sb[0], sa[0]), _mm_mul_pd(vtr1, DT));
+    __m128d s3 = _mm_add_pd(_mm_set_pd(sb[2], sa[2]), _mm_mul_pd(vtr3, DT));
+    const __m128d rsht = _mm_add_pd(_mm_mul_pd(s1, enx), _mm_mul_pd(s3, enz));
+    s1 = _mm_sub_pd(s1, _mm_mul_pd(rsht, enx));
+    s3 = _mm_sub_pd(s3, _mm_mul_pd(rsht, enz));
+    __m128d Ft1 = neg(_mm_mul_pd(KT, s1)), Ft3 = neg(_mm_mul_pd(KT, s3));
+    const __m128d mu = _mm_set_pd(mu_m[type[ib] * row + type[jb]], mu_m[type[ia] * row + type[ja]]);
+    const __m128d Ft_friction = _mm_mul_pd(mu, _mm_andnot_pd(SIGN, Fn));
+    const __m128d shear_sq = _mm_add_pd(_mm_mul_pd(s1, s1), _mm_mul_pd(s3, s3));
+    const __m128d sure =
+        _mm_cmplt_pd(_mm_mul_pd(KT2, shear_sq), _mm_mul_pd(_mm_mul_pd(Ft_friction, Ft_friction), MARGIN));
+    __m128d slides = ZERO;
+    if (_mm_movemask_pd(sure) != 3) {
+      const __m128d shrmag = _mm_sqrt_pd(shear_sq);
+      slides = _mm_andnot_pd(sure, _mm_cmpgt_pd(_mm_mul_pd(KT, shrmag), Ft_friction));
+    }
+    if (_mm_movemask_pd(slides)) {
+      // the Coulomb limit: the spring force scaled to it, the shear with
+      // it; a zero shear that slides gives no force
+      const __m128d shrmag = _mm_sqrt_pd(shear_sq);
+      const __m128d nonzero = _mm_cmpneq_pd(shrmag, ZERO);
+      const __m128d ratio = _mm_div_pd(Ft_friction, _mm_mul_pd(KT, shrmag));
+      const __m128d Fs1 = _mm_and_pd(nonzero, _mm_mul_pd(Ft1, ratio));
+      const __m128d Fs3 = _mm_and_pd(nonzero, _mm_mul_pd(Ft3, ratio));
+      const __m128d scaled = _mm_and_pd(slides, nonzero);
+      s1 = _mm_or_pd(_mm_and_pd(scaled, _mm_div_pd(neg(Fs1), KT)), _mm_andnot_pd(scaled, s1));
+      s3 = _mm_or_pd(_mm_and_pd(scaled, _mm_div_pd(neg(Fs3), KT)), _mm_andnot_pd(scaled, s3));
+      const __m128d Fd1 = _mm_sub_pd(Ft1, _mm_mul_pd(GT, vtr1)), Fd3 = _mm_sub_pd(Ft3, _mm_mul_pd(GT, vtr3));
+      Ft1 = _mm_or_pd(_mm_and_pd(slides, Fs1), _mm_andnot_pd(slides, Fd1));
+      Ft3 = _mm_or_pd(_mm_and_pd(slides, Fs3), _mm_andnot_pd(slides, Fd3));
+    } else {
+      Ft1 = _mm_sub_pd(Ft1, _mm_mul_pd(GT, vtr1));
+      Ft3 = _mm_sub_pd(Ft3, _mm_mul_pd(GT, vtr3));
+    }
+    const __m128d tor2 = _mm_sub_pd(_mm_mul_pd(enz, Ft1), _mm_mul_pd(enx, Ft3));
+    const __m128d fx = _mm_add_pd(_mm_mul_pd(Fn, enx), Ft1);
+    const __m128d fz = _mm_add_pd(_mm_mul_pd(Fn, enz), Ft3);
+    const __m128d tqi = _mm_mul_pd(neg(cri), tor2), tqj = _mm_mul_pd(neg(crj), tor2);
+
+    const int es[2] = {e, eb};
+    double *ss[2] = {sa, sb};
+    for (int l = 0; l < 2; l++) {
+      if (!(touch >> l & 1)) continue;
+      const int i = si[es[l]], j = sj[es[l]];
+      first_flags[i][sk[es[l]]] |= TOUCH_FLAGS;
+      ss[l][0] = lane(s1, l);
+      ss[l][2] = lane(s3, l);
+      const double fxl = lane(fx, l), fzl = lane(fz, l);
+      f[3 * i] += fxl;
+      f[3 * i + 2] += fzl;
+      torque[3 * i + 1] += lane(tqi, l);
+      if (j < nlocal) {
+        f[3 * j] -= fxl;
+        f[3 * j + 2] -= fzl;
+        torque[3 * j + 1] += lane(tqj, l);
+      }
+    }
+  }
+}
+
+// The list as a stream of (i, j, position in i's row), made once per build.
+void PairGranDisc2d::build_stream() {
+  stream_i_.clear();
+  stream_j_.clear();
+  stream_k_.clear();
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    for (int k = 0; k < list->numneigh[i]; k++) {
+      stream_i_.push_back(i);
+      stream_j_.push_back(list->firstneigh[i][k] & NEIGHMASK);
+      stream_k_.push_back(k);
+    }
+  }
+  stream_built_ = neighbor->ncalls;
+  stream_list_ = list->ilist;
+}
+#endif

@@ -13,6 +13,8 @@ PairStyle(gran/disc2d,PairGranDisc2d)
 #ifndef EPB_PAIR_GRAN_DISC2D_H
 #define EPB_PAIR_GRAN_DISC2D_H
 
+#include <vector>
+
 #include "epb_disc_law.h"
 #include "pair_gran_proxy.h"
 
@@ -32,11 +34,16 @@ class PairGranDisc2d : public PairGranProxy {
   struct Pass;
   template <bool SLEEP, bool PLAIN>
   void pass(const Pass &p);
+  void paired_pass(const Pass &p);
+  void build_stream();
   void require_supported_setup();
   void load_type_pair_matrices();
   bool announced_;                 // the kernel's one line in the log, printed at the first init
   class FixFarFieldSleep *sleep_;  // the sleeping far field, if any: its pairs may be skipped
   epb_disc_law::Law law_;          // per type pair
+  std::vector<int> stream_i_, stream_j_, stream_k_;  // the list's entries in order
+  bigint stream_built_ = -1;                         // neighbor->ncalls at their build
+  const int *stream_list_ = nullptr;
 };
 
 }  // namespace LAMMPS_NS
