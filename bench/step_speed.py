@@ -12,6 +12,8 @@ Variants, each the tunnel deck on GROUND with the face driven --advance
                 earlier commit
   machine_mesh  this build's default path with the machine as meshes
                 (-var machine mesh): what the segment machine alone gains
+  walls_planes  this build's default path with the container as plane walls
+                (-var walls planes): what the segment container alone gains
   default       this build's default path
 and the measuring stick (the plain loop of the same law with no machine,
 --stick SOURCE, compiled here with g++ -O3 -march=native) on GROUND's discs
@@ -41,13 +43,14 @@ sys.path.insert(0, str(ROOT / "post"))
 import epb_post  # noqa: E402
 
 STICK = re.compile(r"(\d+) discs, (\d+) steps, dt \S+ s: ([0-9.]+) s, ([0-9.]+) M particle-steps/s, ([0-9.]+) contacts/disc")
-VARIANTS = ("stock", "baseline", "machine_mesh", "default")
+VARIANTS = ("stock", "baseline", "machine_mesh", "walls_planes", "default")
 EMBED = 0.3  # decks/tunnel/in.tunnel's launch face position (prototype m)
 
 
 def tunnel_command(a, variant, np, out):
     exe, decks = (a.baseline_exe, a.baseline_decks) if variant == "baseline" else (a.exe, ROOT / "decks")
-    extra = {"stock": {"contact": "stock"}, "machine_mesh": {"machine": "mesh"}}.get(variant, {})
+    extra = {"stock": {"contact": "stock"}, "machine_mesh": {"machine": "mesh"},
+             "walls_planes": {"walls": "planes"}}.get(variant, {})
     variables = dict(scene=a.scene, ground=a.ground, out=out, milestones=f"{EMBED + a.advance:g}",
                      python=sys.executable, progress=100000, **a.tunnel_vars, **extra)
     cmd = epb_post.mpi_prefix(np) + [str(exe), "-echo", "none", "-in", str(decks / "tunnel/in.tunnel"),

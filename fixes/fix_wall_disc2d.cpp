@@ -1,6 +1,7 @@
-// fix wall/disc2d: the machine's walls (shield plates, lining, cutterhead
-// spokes, bulkhead) as segments in the x-z plane of the slab, moved by fix
-// tunnel_advance, each disc meeting each segment with the decks' law:
+// fix wall/disc2d: walls as segments in the x-z plane of the slab - the
+// machine's (shield plates, lining, cutterhead spokes, bulkhead), moved by
+// fix tunnel_advance, or the container's, fixed - each disc meeting each
+// segment with the decks' law:
 // LIGGGHTS's `wall/gran model hooke/stiffness tangential history
 // absolute_damping on` on a mesh strip, term for term, for a sphere on
 // y = 0 (the strip spans the slab, so the nearest point of the strip is the
@@ -22,8 +23,9 @@
 // The meshes' own 1 cm pieces carry their history across coplanar neighbours;
 // a whole segment has no seams to carry it across.
 //
-// The segments come from make_meshes.py machine (segments.txt, written with
-// the STL meshes from the same geometry), drawn at advance 0.
+// The segments come from make_meshes.py machine or box (segments.txt, written
+// with the STL meshes from the same geometry); the machine's are drawn at
+// advance 0.
 
 #include "fix_wall_disc2d.h"
 
@@ -76,7 +78,8 @@ FixWallDisc2d::FixWallDisc2d(LAMMPS *lmp, int narg, char **arg)
     else
       unknown_keyword(error, this, key);
   }
-  if (!path) fail(error, this, "missing required keyword 'file' (segments.txt of make_meshes.py machine)");
+  if (!path)
+    fail(error, this, "missing required keyword 'file' (segments.txt of make_meshes.py machine or box)");
   if (wall_type_ < 0) fail(error, this, "missing required keyword 'type' (the walls' atom type)");
   if (wall_type_ > atom->ntypes)
     fail(error, this,

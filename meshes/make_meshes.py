@@ -15,7 +15,9 @@ cutterhead; the box must reach that far to the left),
 cutterhead.stl (solid parts between the openings), bulkhead.stl (closes the
 chamber at its back).  The machine's segments themselves, unsplit, also go
 to segments.txt (one line each: part x0 z0 x1 z1), which fix wall/disc2d
-reads: the mesh and the segment machine are one geometry.
+reads: the mesh and the segment machine are one geometry.  The box's
+container walls (base, left, right; not the plate) go to its segments.txt
+the same way.
 See doc/machine_geometry.md.
 """
 import argparse
@@ -123,9 +125,9 @@ def machine_segments(a):
     return {"shield": shield, "lining": lining, "cutterhead": cutter, "bulkhead": bulkhead}
 
 
-def write_segments(path, parts):
+def write_segments(path, parts, what):
     """The segments as fix wall/disc2d reads them: part x0 z0 x1 z1 [m]."""
-    lines = ["# part x0 z0 x1 z1 [m], drawn by meshes/make_meshes.py machine at advance 0"]
+    lines = [f"# part x0 z0 x1 z1 [m], drawn by meshes/make_meshes.py {what}"]
     for name, segs in parts.items():
         for (x0, z0), (x1, z1) in segs:
             lines.append("%s %.12e %.12e %.12e %.12e" % (name, x0, z0, x1, z1))
@@ -169,8 +171,10 @@ def main(argv=None):
         write_stl(a.out / f"{name}.stl", name, segs, a.half_thickness, a.max_segment)
     written = [str(a.out / f"{n}.stl") for n in meshes]
     if a.what == "machine":
-        write_segments(a.out / "segments.txt", meshes)
-        written.append(str(a.out / "segments.txt"))
+        write_segments(a.out / "segments.txt", meshes, "machine at advance 0")
+    else:  # the container; the plate is the ground deck's moving mesh
+        write_segments(a.out / "segments.txt", {k: v for k, v in meshes.items() if k != "plate"}, "box")
+    written.append(str(a.out / "segments.txt"))
     print(" ".join(written))
 
 

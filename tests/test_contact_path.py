@@ -192,7 +192,8 @@ def walls():
     skin, = deck_defaults("skin")
     mesh = {"walls": "mesh", "machine": "mesh"}
     drives_part([("mesh", mesh), ("mesh, skin x1.1", dict(mesh, skin=1.1 * skin)),
-                 ("planes", {"walls": "planes", "machine": "mesh"})], "container")
+                 ("planes", {"walls": "planes", "machine": "mesh"}),
+                 ("segments", {"walls": "segments", "machine": "mesh"})], "container")
 
 
 def machine():

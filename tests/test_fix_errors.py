@@ -52,7 +52,7 @@ FIXES = {
 # whole-line faults: (style, line, expected message) beyond the per-keyword table
 LINE_FAULTS = [
     ("wall/disc2d", "fix bad all wall/disc2d type 4",
-     "missing required keyword 'file' (segments.txt of make_meshes.py machine)"),
+     "missing required keyword 'file' (segments.txt of make_meshes.py machine or box)"),
     ("wall/disc2d", "fix bad all wall/disc2d file MESHDIR/segments.txt",
      "missing required keyword 'type' (the walls' atom type)"),
     ("wall/disc2d", "fix bad all wall/disc2d file MESHDIR/segments.txt type 7", "'type' 7 > atom types 4"),
