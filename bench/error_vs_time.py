@@ -207,18 +207,29 @@ def measure(a, out, v):
         return ({"void_ratio": e_all, "band_spread": float(max(abs(e - e_all)))}, {}, float("nan"),
                 particles(out, scene))
     sc = epb_post.read_scene(out)
-    dump = dict(tunnel_results.milestones(out))[milestone]
-    xd, settle = tunnel_results.surface_settlement(epb_post.read_dump(dump), sc, milestone * sc["lambda"])
-    h = epb_post.read_csv(out / "history.csv")
-    conv = 1e3 / sc["lambda"]
-    curves = {"settlement": (xd, settle)}
-    curves.update({f"point_{k[0].upper()}": (h["face_proto"], h[k] * conv) for k in ("az", "bz", "cz")})
+    curves = tunnel_curves(out, milestone)
+    settle = curves["settlement"][1]
     rho = float(v.get("rho", a.defaults["rho"]))
     g = float(v.get("g", a.defaults["g"]))
     depth = sc["surface_z"] - sc["axis_z"]
     p = rho * g * depth / 1.196  # bulk density at planar void ratio 0.196
     inertial = float(v["speed"]) * sc["lambda"] / sc["diameter"] * sc["d50"] * math.sqrt(rho / p)
     return {"max_settlement_mm": float(np.max(settle))}, curves, inertial, int(sc["particles"])
+
+
+def tunnel_curves(out, milestone):
+    """A tunnel case's curves the errors are read on: the surface settlement
+    [mm, prototype] against x/d at `milestone` [prototype m of advance] and
+    the vertical displacement histories of A, B and C [mm, prototype]
+    against the face position."""
+    sc = epb_post.read_scene(out)
+    dump = dict(tunnel_results.milestones(out))[milestone]
+    xd, settle = tunnel_results.surface_settlement(epb_post.read_dump(dump), sc, milestone * sc["lambda"])
+    h = epb_post.read_csv(out / "history.csv")
+    conv = 1e3 / sc["lambda"]
+    curves = {"settlement": (xd, settle)}
+    curves.update({f"point_{k[0].upper()}": (h["face_proto"], h[k] * conv) for k in ("az", "bz", "cz")})
+    return curves
 
 
 def ground_for(a, size_scale, out, np_):

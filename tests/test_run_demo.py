@@ -17,7 +17,8 @@ tiny ground (fixture of test_ground.py), two cases side by side:
 
 kill: one case with periodic restarts, killed with SIGKILL (run_demo.py,
 mpirun and the engines alike) at a random moment after its first restart
-(seeded: --seed S), then run_demo.py again: it resumes from the newest
+(seeded: --seed S), packed by post/case_pack.py and unpacked in another
+runs folder, then run_demo.py again there: it resumes from the newest
 restart, and its history.csv, one header, and its last fields equal those
 of the same case run straight through, byte for byte, on 1 rank and on 2
 (the deck's chunks, decks/tunnel/advance.in, make the straight run cross the
@@ -156,10 +157,21 @@ def kill_and_resume():
     n_killed = history_file.read_text().count("\n") - 1
     check(not (killed / "tunnel_end.restart").exists(), "the killed case: unfinished (no tunnel_end.restart)",
           "unfinished", "finished" if (killed / "tunnel_end.restart").exists() else "unfinished")
-    p = subprocess.run([*args, "--runs", str(folders["killed"])], capture_output=True, text=True, timeout=900)
+    # the killed case carried to another runs folder as post/case_pack.py
+    # packs it (the newest whole restart and every other file), resumed there
+    moved_runs = workdir("run_demo_moved")
+    (moved_runs / "tiny").mkdir()
+    (moved_runs / "tiny" / "ground").symlink_to(GROUND)
+    pack = moved_runs / "case.tar.xz"
+    for cmd in (["pack", str(killed), str(pack), "--exe", EXE], ["unpack", str(pack), str(case_dir(moved_runs, mu))]):
+        q = subprocess.run([sys.executable, str(POST / "case_pack.py"), *cmd], capture_output=True, text=True)
+        check(q.returncode == 0, f"case_pack.py {cmd[0]}: exit status", 0, f"{q.returncode}: {q.stdout}{q.stderr}")
+    killed = case_dir(moved_runs, mu)
+    history_file = killed / "history.csv"
+    p = subprocess.run([*args, "--runs", str(moved_runs)], capture_output=True, text=True, timeout=900)
     text = p.stdout + p.stderr
-    check(p.returncode == 0, "the resumed run: exit status", 0, p.returncode if p.returncode == 0 else
-          f"{p.returncode}: {text[-400:]}")
+    check(p.returncode == 0, "the resumed run (unpacked in another folder): exit status", 0,
+          p.returncode if p.returncode == 0 else f"{p.returncode}: {text[-400:]}")
     resumed = re.search(r"resumes from (\S+)", text)
     check(resumed is not None, "the second run resumes from a periodic restart", "a 'resumes from' line",
           resumed.group(1) if resumed else text[-300:])

@@ -1,0 +1,78 @@
+#!/usr/bin/env python3
+"""A tunnel case as one compressed file, to carry a long case from one
+machine to the next between legs: its newest restart that reads back whole
+and every other file of its folder (history, fields, logs, what the deck
+wrote to resume), the older restarts left out.  Unpacked into a runs
+folder, the case resumes from that restart as an interrupted one does
+(post/run_demo.py, ./epb study: the same --runs, scene, seed and
+--tunnel-var).
+
+  case_pack.py pack runs/medium/tunnel_mu0.5 data/campaign/medium_seed1/tunnel_mu0.5.tar.xz --exe build/liggghts-epb
+  case_pack.py unpack data/campaign/medium_seed1/tunnel_mu0.5.tar.xz runs/medium/tunnel_mu0.5
+
+Packing writes to a temporary name and renames, so a stop while packing
+leaves the previous pack whole.  Unpacking refuses a folder that already
+holds a restart (the case there may be further on): move it away first.
+Paths in the pack are relative to the case folder.
+"""
+import argparse
+import os
+import pathlib
+import sys
+import tarfile
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import epb_post  # noqa: E402
+import run_demo  # noqa: E402
+
+RESTARTS = ("tunnel_a.restart", "tunnel_b.restart", "tunnel_end.restart")
+
+
+def pack(case, dest, exe):
+    if not (case / "scene.csv").is_file():
+        sys.exit(f"case_pack: '{case}' is not a tunnel case's folder (no scene.csv)")
+    newest = run_demo.newest_whole_restart(exe, case, float("nan"))
+    if newest is None:
+        sys.exit(f"case_pack: '{case}' holds no restart that reads back whole: nothing to resume from")
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    tmp = dest.with_name(dest.name + ".part")
+    with tarfile.open(tmp, "w:xz") as tar:
+        for f in sorted(case.rglob("*")):
+            if f.is_file() and (f.name not in RESTARTS or f == newest):
+                tar.add(f, arcname=str(f.relative_to(case)), recursive=False)
+    os.replace(tmp, dest)
+    print(f"case_pack: {case} -> {dest} ({dest.stat().st_size / 1e6:.1f} MB, restart {newest.name})")
+
+
+def unpack(src, case):
+    if any((case / r).exists() for r in RESTARTS):
+        sys.exit(f"case_pack: '{case}' already holds a restart (its case may be further on than the pack): "
+                 "move it away first")
+    case.mkdir(parents=True, exist_ok=True)
+    with tarfile.open(src, "r:xz") as tar:
+        for m in tar.getmembers():
+            if m.name.startswith(("/", "..")) or ".." in pathlib.PurePath(m.name).parts:
+                sys.exit(f"case_pack: '{src}' holds '{m.name}', outside its case folder: refused")
+        tar.extractall(case)
+    print(f"case_pack: {src} -> {case}")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="what", required=True)
+    p = sub.add_parser("pack")
+    p.add_argument("case", type=pathlib.Path)
+    p.add_argument("dest", type=pathlib.Path)
+    p.add_argument("--exe", required=True, type=epb_post.executable, help="reads the restarts back to choose one")
+    u = sub.add_parser("unpack")
+    u.add_argument("src", type=pathlib.Path)
+    u.add_argument("case", type=pathlib.Path)
+    a = ap.parse_args(argv)
+    if a.what == "pack":
+        pack(a.case, a.dest, a.exe)
+    else:
+        unpack(a.src, a.case)
+
+
+if __name__ == "__main__":
+    main()
