@@ -317,11 +317,9 @@ void PairGranDisc2d::paired_pass(const Pass &p) {
   double *f = p.f, *torque = p.torque;
   const int *type = p.type;
   const int nlocal = p.nlocal;
-  int **first_flags = listgranhistory->firstneigh;
-  double **first_hist = listgranhistory->firstdouble;
   if (stream_built_ != neighbor->ncalls || stream_list_ != list->ilist) build_stream();
-  const int n = static_cast<int>(stream_i_.size());
-  const int *si = stream_i_.data(), *sj = stream_j_.data(), *sk = stream_k_.data();
+  const int n = static_cast<int>(stream_.size());
+  const Entry *s = stream_.data();
   const int row = law_.row;
   const double *mu_m = law_.friction.data();
   const double kn = law_.kn[row + 1], kt = law_.kt[row + 1];
@@ -332,7 +330,7 @@ void PairGranDisc2d::paired_pass(const Pass &p) {
   for (int e = 0; e < n; e += 2) {
     // an odd stream's last entry fills both lanes; the second is dropped
     const int eb = e + 1 < n ? e + 1 : e;
-    const int ia = si[e], ib = si[eb], ja = sj[e], jb = sj[eb];
+    const int ia = s[e].i, ib = s[eb].i, ja = s[e].j, jb = s[eb].j;
     const __m128d radi = gather(radius, 1, ia, ib, 0), radj = gather(radius, 1, ja, jb, 0);
     const __m128d delx = _mm_sub_pd(gather(x, 3, ia, ib, 0), gather(x, 3, ja, jb, 0));
     const __m128d delz = _mm_sub_pd(gather(x, 3, ia, ib, 2), gather(x, 3, ja, jb, 2));
@@ -361,7 +359,7 @@ void PairGranDisc2d::paired_pass(const Pass &p) {
     // normal model: spring and dashpot
     const __m128d Fn = _mm_add_pd(_mm_mul_pd(NEG_GN, vn), _mm_mul_pd(KN, deltan));
     // tangential model (epb_disc_law::tangential, lane by lane)
-    double *sa = first_hist[ia] + 3 * sk[e], *sb = first_hist[ib] + 3 * sk[eb];
+    double *sa = s[e].shear, *sb = s[eb].shear;
     __m128d s1 = _mm_add_pd(_mm_set_pd(sb[0], sa[0]), _mm_mul_pd(vtr1, DT));
     __m128d s3 = _mm_add_pd(_mm_set_pd(sb[2], sa[2]), _mm_mul_pd(vtr3, DT));
     const __m128d rsht = _mm_add_pd(_mm_mul_pd(s1, enx), _mm_mul_pd(s3, enz));
@@ -405,8 +403,8 @@ void PairGranDisc2d::paired_pass(const Pass &p) {
     double *ss[2] = {sa, sb};
     for (int l = 0; l < 2; l++) {
       if (!(touch >> l & 1)) continue;
-      const int i = si[es[l]], j = sj[es[l]];
-      first_flags[i][sk[es[l]]] |= TOUCH_FLAGS;
+      const int i = s[es[l]].i, j = s[es[l]].j;
+      *s[es[l]].flags |= TOUCH_FLAGS;
       ss[l][0] = lane(s1, l);
       ss[l][2] = lane(s3, l);
       const double fxl = lane(fx, l), fzl = lane(fz, l);
@@ -422,18 +420,15 @@ void PairGranDisc2d::paired_pass(const Pass &p) {
   }
 }
 
-// The list as a stream of (i, j, position in i's row), made once per build.
+// The list as a stream of entries (i, j, the pair's history and flags),
+// made once per build: between builds the pages stay where they are.
 void PairGranDisc2d::build_stream() {
-  stream_i_.clear();
-  stream_j_.clear();
-  stream_k_.clear();
+  stream_.clear();
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
-    for (int k = 0; k < list->numneigh[i]; k++) {
-      stream_i_.push_back(i);
-      stream_j_.push_back(list->firstneigh[i][k] & NEIGHMASK);
-      stream_k_.push_back(k);
-    }
+    for (int k = 0; k < list->numneigh[i]; k++)
+      stream_.push_back({i, list->firstneigh[i][k] & NEIGHMASK, &listgranhistory->firstdouble[i][3 * k],
+                         &listgranhistory->firstneigh[i][k]});
   }
   stream_built_ = neighbor->ncalls;
   stream_list_ = list->ilist;

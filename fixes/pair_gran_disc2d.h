@@ -41,8 +41,13 @@ class PairGranDisc2d : public PairGranProxy {
   bool announced_;                 // the kernel's one line in the log, printed at the first init
   class FixFarFieldSleep *sleep_;  // the sleeping far field, if any: its pairs may be skipped
   epb_disc_law::Law law_;          // per type pair
-  std::vector<int> stream_i_, stream_j_, stream_k_;  // the list's entries in order
-  bigint stream_built_ = -1;                         // neighbor->ncalls at their build
+  struct Entry {                   // one entry of the list
+    int i, j;
+    double *shear;  // its tangential history
+    int *flags;     // its contact flags
+  };
+  std::vector<Entry> stream_;  // the list's entries in order
+  bigint stream_built_ = -1;   // neighbor->ncalls at their build
   const int *stream_list_ = nullptr;
 };
 

@@ -8,11 +8,18 @@ start-up excluded) and the ratio to liggghts-epb on 1 rank, each code run in
 turn, --rounds times, in one invocation (the median is reported).
 
   peers.py [--particles 20000] [--steps 5000] [--rounds 3] [--out runs/bench/peers]
+  peers.py --scenes ground --ground-dump data/medium_ground/ground.dump --steps 2000 --rounds 2
 
 Scenes (bench/peers/make_scene.py):
   settle  a lattice block of discs settling in its container
   slump   the block settled by liggghts-epb (--prep-steps), released on a
           floor four times wider: a slump whose walls vanish at once
+  ground  a ground of the ground deck at rest (--ground-dump, --ground-g):
+          the dense packing the tunnel runs on
+Codes: liggghts-epb (LIGGGHTS's pair gran with the project's fix slab2d),
+liggghts-epb fast (the project's fast path: pair gran/disc2d, fix
+nve/disc2d, fix slab2d), stock liggghts, LAMMPS, Yade; --codes picks some
+(e.g. "liggghts-epb:1,liggghts-epb fast:1,lammps:1").
 Differences that remain between the codes, stated in the report: LAMMPS
 damps with meff x gamma (gamma set equal for a pair of d50 discs); stock
 liggghts integrates the sphere's rotational inertia (no fix slab2d).
@@ -66,11 +73,14 @@ def write_inputs(run_dir):
 
 def command(code, run_dir, steps, ranks, exes):
     d = str(run_dir)
-    if code in ("liggghts-epb", "liggghts"):
-        constrain = "constrain_slab2d.in" if code == "liggghts-epb" else "constrain_setforce.in"
+    if code in ("liggghts-epb", "liggghts-epb fast", "liggghts"):
+        constrain = "constrain_setforce.in" if code == "liggghts" else "constrain_slab2d.in"
+        fast = code == "liggghts-epb fast"
+        contact, integrator = ("contact_fast.in", "nve/disc2d") if fast else ("contact_stock.in", "nve/sphere")
         return epb_post.mpi_prefix(ranks) + [exes[code], "-echo", "none", "-in", str(HERE / "in.peer.liggghts"),
-                                             "-log", f"{d}/log.{code}", "-var", "dir", d, "-var", "steps", str(steps),
-                                             "-var", "constrain", str(HERE / constrain)]
+                                             "-log", f"{d}/log.{code.replace(' ', '_')}", "-var", "dir", d,
+                                             "-var", "steps", str(steps), "-var", "constrain", str(HERE / constrain),
+                                             "-var", "contact", str(HERE / contact), "-var", "integrator", integrator]
     if code == "lammps":
         return epb_post.mpi_prefix(ranks) + [exes[code], "-echo", "none", "-in", str(HERE / "in.peer.lammps"),
                                              "-log", f"{d}/log.lammps", "-var", "dir", d, "-var", "steps", str(steps)]
@@ -105,6 +115,9 @@ def prepare(scene, a, exes):
     run_dir = a.out / scene
     if scene == "settle":
         make_scene.main(["--scene", "settle", "--particles", str(a.particles), "--out", str(run_dir)])
+    elif scene == "ground":
+        make_scene.main(["--scene", "ground", "--dump", str(a.ground_dump), "--g", str(a.ground_g),
+                         "--out", str(run_dir)])
     else:
         # settle a block with liggghts-epb, then widen the floor
         prep = a.out / "slump_prep"
@@ -128,18 +141,32 @@ def main(argv=None):
     ap.add_argument("--steps", type=int, default=5000)
     ap.add_argument("--prep-steps", type=int, default=100000, help="liggghts-epb steps that settle the slump's block")
     ap.add_argument("--rounds", type=int, default=3)
-    ap.add_argument("--scenes", default="settle,slump")
+    ap.add_argument("--scenes", default="settle,slump", help="settle, slump, ground (with --ground-dump)")
+    ap.add_argument("--ground-dump", type=pathlib.Path, help="ground: a ground.dump of decks/ground/in.ground")
+    ap.add_argument("--ground-g", type=float, default=196.2,
+                    help="[m/s2] ground: its gravity (98.1 / lambda: the medium scene's 196.2)")
+    ap.add_argument("--codes", default="",
+                    help="comma-separated code:ranks to run (default: every installed code, 1 and 2 ranks)")
     ap.add_argument("--exe", default=str(ROOT / "build/liggghts-epb"), type=epb_post.executable)
     ap.add_argument("--out", type=pathlib.Path, default=ROOT / "runs/bench/peers")
     a = ap.parse_args(argv)
     a.out = a.out.resolve()
-    exes = {"liggghts-epb": a.exe, "liggghts": shutil.which("liggghts"), "lammps": shutil.which("lmp"),
-            "yade": shutil.which("yade")}
+    exes = {"liggghts-epb": a.exe, "liggghts-epb fast": a.exe, "liggghts": shutil.which("liggghts"),
+            "lammps": shutil.which("lmp"), "yade": shutil.which("yade")}
     missing = [c for c, e in exes.items() if not e or not pathlib.Path(e).exists()]
     if "liggghts-epb" in missing:
         sys.exit(f"peers.py: --exe '{a.exe}' not found (cmake --build build)")
-    runs = [(c, r) for c, r in (("liggghts-epb", 1), ("liggghts", 1), ("lammps", 1), ("yade", 1),
-                                ("liggghts-epb", 2), ("lammps", 2)) if c not in missing]
+    default = (("liggghts-epb", 1), ("liggghts-epb fast", 1), ("liggghts", 1), ("lammps", 1), ("yade", 1),
+               ("liggghts-epb", 2), ("liggghts-epb fast", 2), ("lammps", 2))
+    if a.codes:
+        asked = [c.rsplit(":", 1) for c in a.codes.split(",")]
+        bad = [c for c, _ in asked if c not in exes]
+        if bad:
+            sys.exit(f"peers.py: --codes names {', '.join(bad)}; the codes: {', '.join(exes)}")
+        default = [(c, int(r)) for c, r in asked]
+    runs = [(c, r) for c, r in default if c not in missing]
+    if ("liggghts-epb", 1) not in runs:
+        sys.exit("peers.py: the ratios are to liggghts-epb on 1 rank: --codes must hold liggghts-epb:1")
     rows = []
     for scene in a.scenes.split(","):
         run_dir = prepare(scene, a, exes)
