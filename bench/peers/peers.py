@@ -167,9 +167,10 @@ def main(argv=None):
     runs = [(c, r) for c, r in default if c not in missing]
     if ("liggghts-epb", 1) not in runs:
         sys.exit("peers.py: the ratios are to liggghts-epb on 1 rank: --codes must hold liggghts-epb:1")
-    rows = []
+    rows, counts = [], {}
     for scene in a.scenes.split(","):
         run_dir = prepare(scene, a, exes)
+        counts[scene] = int(scene_vars(run_dir)["n"])
         got = {k: [] for k in runs}
         for rnd in range(a.rounds):
             for code, ranks in runs:
@@ -187,7 +188,8 @@ def main(argv=None):
     head = ["scene", "code", "ranks", "M_particle_steps_per_s", "ratio_to_epb_1rank", "final_ke_over_epb",
             "total_mass_kg", "yade_contact_kn"]
     epb_post.write_csv(a.out / "peers.csv", head, rows)
-    md = [f"{a.particles} discs, {a.steps} steps per run, median of {a.rounds} rounds, one invocation "
+    sizes = ", ".join(f"{scene} {n} discs" for scene, n in counts.items())
+    md = [f"{sizes}; {a.steps} steps per run, median of {a.rounds} rounds, one invocation "
           f"(`bench/peers/peers.py`).", "",
           "| scene | code | ranks | M particle-steps/s | ratio to liggghts-epb x1 | final KE / liggghts-epb's |",
           "|---|---|---|---|---|---|"]
