@@ -87,7 +87,7 @@ void PairGranDisc2d::init_granular() {
   PairGranProxy::init_granular();
   require_supported_setup();
   load_type_pair_matrices();
-  // Neighbor::init counts the builds from 0 again: a stream kept from an
+  // LIGGGHTS counts the builds from 0 again at each run's set-up: a stream kept from an
   // earlier run could match the new count
   stream_built_ = -1;
   sleep_ = static_cast<FixFarFieldSleep *>(modify->find_fix_style("far_field_sleep", 0));
@@ -317,7 +317,8 @@ void PairGranDisc2d::paired_pass(const Pass &p) {
   double *f = p.f, *torque = p.torque;
   const int *type = p.type;
   const int nlocal = p.nlocal;
-  if (stream_built_ != neighbor->ncalls || stream_list_ != list->ilist) build_stream();
+  if (stream_built_ != neighbor->ncalls || stream_step_ != neighbor->lastcall || stream_list_ != list->ilist)
+    build_stream();
   const int n = static_cast<int>(stream_.size());
   const Entry *s = stream_.data();
   const int row = law_.row;
@@ -336,7 +337,8 @@ void PairGranDisc2d::paired_pass(const Pass &p) {
     const __m128d delz = _mm_sub_pd(gather(x, 3, ia, ib, 2), gather(x, 3, ja, jb, 2));
     const __m128d rsq = _mm_add_pd(_mm_mul_pd(delx, delx), _mm_mul_pd(delz, delz));
     const __m128d radsum = _mm_add_pd(radi, radj);
-    int touch = _mm_movemask_pd(_mm_cmplt_pd(rsq, _mm_mul_pd(radsum, radsum)));
+    // !(rsq >= radsum^2), the scalar loop's test to the letter (a NaN touches)
+    int touch = _mm_movemask_pd(_mm_cmpnge_pd(rsq, _mm_mul_pd(radsum, radsum)));
     if (eb == e) touch &= 1;
     if (!touch) continue;  // history kept as the stock loop keeps it
 
@@ -431,6 +433,7 @@ void PairGranDisc2d::build_stream() {
                          &listgranhistory->firstneigh[i][k]});
   }
   stream_built_ = neighbor->ncalls;
+  stream_step_ = neighbor->lastcall;
   stream_list_ = list->ilist;
 }
 #endif

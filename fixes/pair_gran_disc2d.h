@@ -48,6 +48,7 @@ class PairGranDisc2d : public PairGranProxy {
   };
   std::vector<Entry> stream_;  // the list's entries in order
   bigint stream_built_ = -1;   // neighbor->ncalls at their build
+  bigint stream_step_ = -1;    // and neighbor->lastcall, the step of that build
   const int *stream_list_ = nullptr;
 };
 

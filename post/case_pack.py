@@ -31,14 +31,18 @@ RESTARTS = ("tunnel_a.restart", "tunnel_b.restart", "tunnel_end.restart")
 def pack(case, dest, exe):
     if not (case / "scene.csv").is_file():
         sys.exit(f"case_pack: '{case}' is not a tunnel case's folder (no scene.csv)")
-    newest = run_demo.newest_whole_restart(exe, case, float("nan"))
+    newest = run_demo.newest_whole_restart(exe, case, f"case {case}")
     if newest is None:
         sys.exit(f"case_pack: '{case}' holds no restart that reads back whole: nothing to resume from")
     dest.parent.mkdir(parents=True, exist_ok=True)
     tmp = dest.with_name(dest.name + ".part")
+    skip = {dest.resolve(), tmp.resolve()}
     with tarfile.open(tmp, "w:xz") as tar:
         for f in sorted(case.rglob("*")):
-            if f.is_file() and (f.name not in RESTARTS or f == newest):
+            # regular files only, not the pack itself nor a file a stop left half written
+            if not f.is_file() or f.is_symlink() or f.resolve() in skip or f.name.endswith(".part"):
+                continue
+            if f.name not in RESTARTS or f == newest:
                 tar.add(f, arcname=str(f.relative_to(case)), recursive=False)
     os.replace(tmp, dest)
     print(f"case_pack: {case} -> {dest} ({dest.stat().st_size / 1e6:.1f} MB, restart {newest.name})")
@@ -53,6 +57,8 @@ def unpack(src, case):
         for m in tar.getmembers():
             if m.name.startswith(("/", "..")) or ".." in pathlib.PurePath(m.name).parts:
                 sys.exit(f"case_pack: '{src}' holds '{m.name}', outside its case folder: refused")
+            if not (m.isfile() or m.isdir()):
+                sys.exit(f"case_pack: '{src}' holds '{m.name}', not a plain file or folder (a link?): refused")
         tar.extractall(case)
     print(f"case_pack: {src} -> {case}")
 

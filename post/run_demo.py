@@ -87,15 +87,16 @@ def reads_whole(exe, restart):
     return p.returncode == 0
 
 
-def newest_whole_restart(exe, out, mu):
+def newest_whole_restart(exe, out, label):
     """The newest of a case's restart files that reads back whole (None if
-    there is none): the periodic pair tunnel_[ab] and the end state."""
+    there is none): the periodic pair tunnel_[ab] and the end state; label
+    names the case in the message about a file passed over."""
     restarts = sorted([*out.glob("tunnel_[ab].restart"), *out.glob("tunnel_end.restart")],
                       key=lambda f: f.stat().st_mtime, reverse=True)
     for restart in restarts:
         if reads_whole(exe, restart):
             return restart
-        print(f"epb demo: case mu_cond {mu:g}: {restart} does not read back whole (a stop while it was written); "
+        print(f"epb demo: {label}: {restart} does not read back whole (a stop while it was written); "
               "passed over")
     return None
 
@@ -119,7 +120,7 @@ def tunnel(a, run_dir, ground_dir, mu):
                  "progress": a.progress, "restart_every": a.restart_every, **a.tunnel_var}
     # an interrupted case resumes from its newest periodic restart; a case that
     # finished at an earlier last milestone goes on from its end state
-    restart = newest_whole_restart(a.exe, out, mu)
+    restart = newest_whole_restart(a.exe, out, f"case mu_cond {mu:g}")
     earlier = 0
     if restart and (out / "resume.in").exists():
         # the deck continues the advance from the restart's face position,

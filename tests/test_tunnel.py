@@ -455,6 +455,20 @@ def old_restart_refused():
     want = "restart record is of an older version"
     check(rc != 0 and errors and want in errors[0], "resuming from a restart with a version-1 chamber_delete record",
           f"one ERROR line with '{want}'", errors[0] if errors else f"rc {rc}, no ERROR line")
+    # a case resumed with other container walls than it started with (its
+    # resume.in records them) is refused in one line
+    started = re.search(r"variable walls_started string (\S+)", (first / "resume.in").read_text())
+    other = "planes" if started and started.group(1) != "planes" else "mesh"
+    out = workdir("tunnel_other_walls")
+    shutil.copy(first / "resume.in", out / "resume.in")
+    rc, text = run(DECKS / "tunnel/in.tunnel", dict(CASE, out=out, resume=1, restart_file=first / "tunnel_end.restart",
+                                                    milestones=[0.6], walls=other), np=NP, cwd=out, timeout=120,
+                   expect_ok=False)
+    errors = [l for l in text.splitlines() if l.startswith("ERROR")]
+    want = f"deck tunnel: 'walls' must be {started.group(1) if started else '?'}, got '{other}'"
+    check(rc != 0 and errors and errors[0].startswith("ERROR: " + want),
+          "resuming with other container walls than the case started with", f"'ERROR: {want}...'",
+          errors[0] if errors else f"rc {rc}, no ERROR line")
 
 
 if __name__ == "__main__":
