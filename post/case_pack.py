@@ -11,11 +11,14 @@ folder, the case resumes from that restart as an interrupted one does
   case_pack.py unpack data/campaign/medium_seed1/tunnel_mu0.5.tar.xz runs/medium/tunnel_mu0.5
 
 Packing writes to a temporary name and renames, so a stop while packing
-leaves the previous pack whole.  Unpacking refuses a folder that already
+leaves the previous pack whole.  Text files go in with the runs folder's
+absolute path taken out (the logs then name the case's files relative to
+the runs folder, as a committed log does).  Unpacking refuses a folder that already
 holds a restart (the case there may be further on): move it away first.
 Paths in the pack are relative to the case folder.
 """
 import argparse
+import io
 import os
 import pathlib
 import sys
@@ -37,15 +40,31 @@ def pack(case, dest, exe):
     dest.parent.mkdir(parents=True, exist_ok=True)
     tmp = dest.with_name(dest.name + ".part")
     skip = {dest.resolve(), tmp.resolve()}
+    # the runs folder the case lies in (RUNS/SCENE/tunnel_muMU): the logs
+    # name their files under it, and the pack names them relative to it
+    prefix = str(case.resolve().parents[1]) + "/"
     with tarfile.open(tmp, "w:xz") as tar:
         for f in sorted(case.rglob("*")):
             # regular files only, not the pack itself nor a file a stop left half written
             if not f.is_file() or f.is_symlink() or f.resolve() in skip or f.name.endswith(".part"):
                 continue
             if f.name not in RESTARTS or f == newest:
-                tar.add(f, arcname=str(f.relative_to(case)), recursive=False)
+                add(tar, f, str(f.relative_to(case)), prefix)
     os.replace(tmp, dest)
     print(f"case_pack: {case} -> {dest} ({dest.stat().st_size / 1e6:.1f} MB, restart {newest.name})")
+
+
+def add(tar, f, name, prefix):
+    """f into tar as name; a text file (no NUL byte in its first 64 kB) with
+    the runs folder's absolute prefix taken out of it."""
+    data = f.read_bytes()
+    if b"\0" in data[:65536]:
+        tar.add(f, arcname=name, recursive=False)
+        return
+    data = data.replace(prefix.encode(), b"")
+    info = tar.gettarinfo(f, arcname=name)
+    info.size = len(data)
+    tar.addfile(info, io.BytesIO(data))
 
 
 def unpack(src, case):
