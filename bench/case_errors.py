@@ -72,8 +72,9 @@ def main(argv=None):
         csv_rows.append((kind, str(d), f"{h:.3f}", *(f"{e[k]:.4g}" for k in keys),
                          "" if within is None else ("yes" if within else "no")))
     a.out.parent.mkdir(parents=True, exist_ok=True)
+    csv_path, md_path = (a.out.parent / (a.out.name + ext) for ext in (".csv", ".md"))  # the name may hold a dot
     head = ["kind", "case", "hours_per_metre", *keys, f"within_{a.factor:g}x_floor"]
-    epb_post.write_csv(a.out.with_suffix(".csv"), head, csv_rows)
+    epb_post.write_csv(csv_path, head, csv_rows)
     md = [f"Written by `bench/case_errors.py`: errors against the reference at milestone {a.milestone:g} m "
           f"(settlement profile and A/B/C histories, over the reference's largest |value|); the floor is the "
           f"largest error of the floor cases (the reference's physics, another round-off order); a case is "
@@ -81,7 +82,7 @@ def main(argv=None):
           "| kind | case | hours per metre | " + " | ".join(keys) + " | within |",
           "|---" * (len(keys) + 4) + "|"]
     md += ["| " + " | ".join(r) + " |" for r in csv_rows]
-    a.out.with_suffix(".md").write_text("\n".join(md) + "\n")
+    md_path.write_text("\n".join(md) + "\n")
     for r in csv_rows:
         print("  ".join(r))
 
