@@ -135,7 +135,10 @@ void PairGranDisc2d::require_supported_setup() {
 
 // Read at each run's init, as the stock model does, so that a deck that
 // redefines the friction matrix between runs is followed.
-void PairGranDisc2d::load_type_pair_matrices() { law_.load(modify, atom, force, STYLE); }
+void PairGranDisc2d::load_type_pair_matrices() {
+  law_.load(modify, atom, force, STYLE);
+  uniform_ = law_.uniform_springs_and_damping();  // once per run, not per step
+}
 
 // The arrays of one force pass.  x, v, f, omega and torque are LIGGGHTS's
 // n x 3 arrays, one contiguous block each: particle j's x is x[3 j].
@@ -180,7 +183,7 @@ void PairGranDisc2d::compute_force(int eflag, int vflag, int addflag) {
   const bool plain = p.add_forces && p.update_history && !evflag && !(addflag && cpl_);
   if (plain && p.sleep_bit) pass<true, true>(p);
 #ifdef __SSE2__
-  else if (plain && law_.uniform_springs_and_damping())
+  else if (plain && uniform_)
     paired_pass(p);
 #endif
   else if (plain)

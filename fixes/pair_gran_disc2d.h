@@ -41,6 +41,7 @@ class PairGranDisc2d : public PairGranProxy {
   bool announced_;                 // the kernel's one line in the log, printed at the first init
   class FixFarFieldSleep *sleep_;  // the sleeping far field, if any: its pairs may be skipped
   epb_disc_law::Law law_;          // per type pair
+  bool uniform_ = false;           // kn, kt and the dampings the same for every type pair
   struct Entry {                   // one entry of the list
     int i, j;
     double *shear;  // its tangential history
