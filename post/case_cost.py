@@ -11,9 +11,9 @@ measured without driving it to the end.
 The face's travel per step comes from the thermo rows (the column of fix
 tunnel_advance: its face x, at every -var progress steps and each run's
 end), the steps and seconds from the Loop time lines of the runs that
-finished (a killed run has none, and its steps are not counted); a
-resumed case's log.tunnel holds its last leg only, and the rate is that
-leg's.  With --to, the hours from the face's first position in the log to
+finished (a killed run has none, and its steps are not counted), over
+every leg of the case: the logs post/run_demo.py keeps of its earlier legs
+(log.tunnel_legN) and log.tunnel, the newest.  With --to, the hours from the face's first position in the log to
 that prototype position are projected at the measured rate, and labelled
 so.
 """
@@ -42,12 +42,12 @@ def case_cost(case, to=None):
             sys.exit(f"case_cost: {case}: no {f.name} (a folder of decks/tunnel/in.tunnel asked)")
     sc = epb_post.read_scene(case)
     lam, d50 = sc["lambda"], sc["d50"]
-    text = epb_post.read_log(log)
+    text = "".join(epb_post.read_log(f) for f in [*epb_post.leg_logs(case), log])
     runs = epb_post.loop_times(text)
     ranks = {n for _, n, _, _ in runs}
     if len(ranks) != 1:
-        sys.exit(f"case_cost: {log}: runs on {sorted(ranks) or 'no'} ranks in one log (a Loop time line per "
-                 "finished run; a killed run has none); give a log of finished runs on one rank count")
+        sys.exit(f"case_cost: {case}: runs on {sorted(ranks) or 'no'} ranks in its logs (a Loop time line per "
+                 "finished run; a killed run has none); give a case of finished runs on one rank count")
     steps_faces = face_by_step(text, log)
     (s0, x0), (s1, x1) = steps_faces[0], steps_faces[-1]
     steps = sum(k for _, _, k, _ in runs)

@@ -241,6 +241,17 @@ def read_log(path):
     return path.read_text(errors="replace")
 
 
+LEG_LOG = re.compile(r"log\.tunnel_leg(\d+)(?:\.xz)?$")
+
+
+def leg_logs(case):
+    """A tunnel case's logs of its earlier legs, first leg first: the
+    log.tunnel_legN (or .xz) post/run_demo.py keeps each time it resumes
+    the case (log.tunnel is the newest leg's)."""
+    logs = [(int(m.group(1)), f) for f in pathlib.Path(case).iterdir() if (m := LEG_LOG.match(f.name))]
+    return [f for _, f in sorted(logs)]
+
+
 def loop_times(text):
     """Every timed run of a LIGGGHTS log's text, as (seconds, ranks, steps,
     atoms) from its "Loop time of ..." line."""

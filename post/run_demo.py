@@ -34,6 +34,8 @@ import epb_post  # noqa: E402
 
 # the named scenes: one deck file each
 SCENES = sorted(f.stem.removeprefix("scene_") for f in (ROOT / "decks/common").glob("scene_*.in"))
+# seconds between two records of a running case's wall time (wall_time.txt)
+TICK_S = 30
 
 
 def study_name(scene, seed):
@@ -41,21 +43,38 @@ def study_name(scene, seed):
     return scene if seed == 1 else f"{scene}_seed{seed}"
 
 
-def liggghts(exe, deck, cwd, variables, np=1, log="log.lammps", console=None):
+def liggghts(exe, deck, cwd, variables, np=1, log="log.lammps", console=None, on_tick=None):
     """Run a deck; with console (a path) its screen output is appended there,
-    as for runs side by side, whose lines would otherwise mix."""
+    as for runs side by side, whose lines would otherwise mix.  on_tick, if
+    given, is called with the seconds run so far at the start and every
+    TICK_S while the run goes on (a killed run's time is then not lost)."""
     cmd = epb_post.liggghts_command(exe, deck, variables, log, np)
     # the engine opens its log before the deck makes its out folder
     (pathlib.Path(cwd) / log).parent.mkdir(parents=True, exist_ok=True)
     print("epb demo:", " ".join(cmd), flush=True)
     t0 = time.time()
-    if console:
-        with open(console, "a") as out:
-            p = subprocess.run(cmd, cwd=cwd, stdout=out, stderr=subprocess.STDOUT)
-    else:
-        p = subprocess.run(cmd, cwd=cwd)
-    if p.returncode != 0:
-        sys.exit(f"epb demo: {deck.name} failed (exit {p.returncode}); see {cwd / log}")
+    out = open(console, "a") if console else None
+    try:
+        p = subprocess.Popen(cmd, cwd=cwd, stdout=out, stderr=subprocess.STDOUT if out else None)
+        try:
+            while True:
+                if on_tick:
+                    on_tick(time.time() - t0)
+                try:
+                    returncode = p.wait(timeout=TICK_S)
+                    break
+                except subprocess.TimeoutExpired:
+                    pass
+        except BaseException:
+            # as subprocess.run does: no engine left running without its driver
+            p.kill()
+            p.wait()
+            raise
+    finally:
+        if out:
+            out.close()
+    if returncode != 0:
+        sys.exit(f"epb demo: {deck.name} failed (exit {returncode}); see {cwd / log}")
     return time.time() - t0
 
 
@@ -131,14 +150,21 @@ def tunnel(a, run_dir, ground_dir, mu):
         variables.update(resume=1, restart_file=restart)
         if (out / "wall_time.txt").exists():
             earlier = float((out / "wall_time.txt").read_text().split()[0])
+        # the earlier legs' logs are kept, numbered, for the case's cost
+        if (out / "log.tunnel").exists():
+            (out / "log.tunnel").rename(out / f"log.tunnel_leg{len(epb_post.leg_logs(out)) + 1}")
     console = out / "console.txt" if a.side_by_side > 1 else None
     if console:
         print(f"epb demo: case mu_cond {mu:g} running; progress: tail -f {console}", flush=True)
+    # the case's wall time over all its runs (a resumed run adds to it),
+    # kept current while it runs
+    def record(wall):
+        (out / "wall_time.txt").write_text(f"{earlier + wall:.0f}\n")
+
     wall = liggghts(a.exe, ROOT / "decks/tunnel/in.tunnel", out, variables, np=a.np, log="log.tunnel",
-                    console=console)
+                    console=console, on_tick=record)
     print(f"epb demo: case mu_cond {mu:g} took {wall:.0f} s" + (f" ({earlier + wall:.0f} s in all)" if earlier else ""))
-    # the case's wall time over all its runs (a resumed run adds to it)
-    (out / "wall_time.txt").write_text(f"{earlier + wall:.0f}\n")
+    record(wall)
     return out
 
 

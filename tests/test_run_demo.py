@@ -10,8 +10,9 @@ tiny ground (fixture of test_ground.py), two cases side by side:
      resumes from its end restart, the truncated file passed over, reaches
      0.5 m exactly, its history goes on without a gap or a step back,
      present + removed = initial at every row, and its wall time adds to
-     the first run's;  post/case_cost.py reads each leg's advance from its
-     log: from the placed face to 0.4 m, then from 0.4 to 0.5 m;
+     the first run's;  post/case_cost.py reads the advance from the logs:
+     from the placed face to 0.4 m, then, the first leg's log kept as
+     log.tunnel_leg1, from the placed face to 0.5 m over both legs;
   3. run again unchanged: nothing is rerun (every case reported done);
   4. run with another --tunnel-var: refused in one line, the case untouched.
 
@@ -22,7 +23,9 @@ runs folder, then run_demo.py again there: it resumes from the newest
 restart, and its history.csv, one header, and its last fields equal those
 of the same case run straight through, byte for byte, on 1 rank and on 2
 (the deck's chunks, decks/tunnel/advance.in, make the straight run cross the
-set-ups a resumed run starts with).
+set-ups a resumed run starts with).  The killed leg's wall time was
+recorded while it ran and is counted in the case's, its log is kept as
+log.tunnel_leg1, and post/case_cost.py reads both legs' logs.
 
   test_run_demo.py --np N --ground DIR
   test_run_demo.py kill --seed S --np N --ground DIR
@@ -67,7 +70,7 @@ def case_dir(runs, mu):
 
 
 def check_cost(out, face_from, face_to):
-    """post/case_cost.py on a case's log: the leg began at face_from and
+    """post/case_cost.py on a case's logs: its legs began at face_from and
     ended at face_to (prototype m), so its advance is their difference."""
     p = subprocess.run([sys.executable, str(POST / "case_cost.py"), str(out), "--out", str(out / "cost")],
                        capture_output=True, text=True)
@@ -155,6 +158,11 @@ def kill_and_resume():
     kill_session(first.pid)
     first.wait()
     n_killed = history_file.read_text().count("\n") - 1
+    # the killed leg's wall time, recorded while it ran (from its start)
+    wall_file = killed / "wall_time.txt"
+    check(wall_file.exists(), "the killed case: wall_time.txt written while it ran", "present",
+          "present" if wall_file.exists() else "absent")
+    wall_killed = float(wall_file.read_text())
     check(not (killed / "tunnel_end.restart").exists(), "the killed case: unfinished (no tunnel_end.restart)",
           "unfinished", "finished" if (killed / "tunnel_end.restart").exists() else "unfinished")
     # the killed case carried to another runs folder as post/case_pack.py
@@ -178,6 +186,15 @@ def kill_and_resume():
     cut = re.search(r"history_resume.py: (.*)", text)
     print(f"killed with {n_killed} history rows written; resumed from {resumed.group(1)}; "
           f"{cut.group(1) if cut else 'no history_resume line'}", flush=True)
+    leg1 = killed / "log.tunnel_leg1"
+    check(leg1.exists() and "tunnel_advance" in leg1.read_text(), "the killed leg's log kept as log.tunnel_leg1",
+          "present, with the fix's lines", "present" if leg1.exists() else "absent")
+    wall = float((killed / "wall_time.txt").read_text())
+    check(wall >= wall_killed, "wall_time.txt after the resumed leg: the killed leg's time and this leg's",
+          f">= {wall_killed:g} s", f"{wall:g} s")
+    cost = subprocess.run([sys.executable, str(POST / "case_cost.py"), str(killed)], capture_output=True, text=True)
+    check(cost.returncode == 0, "case_cost.py over both legs' logs: exit status", 0,
+          f"{cost.returncode}: {cost.stdout}{cost.stderr}")
     a, b = (straight / "history.csv").read_text(), history_file.read_text()
     check(b.count("face_proto,") == 1, "header lines in the resumed history.csv", 1, b.count("face_proto,"))
     la, lb = a.splitlines(), b.splitlines()
@@ -201,7 +218,7 @@ def main():
     _, text = demo(runs, "0.4")
     check("ground exists" in text, "run_demo.py reuses the ground it finds", "'ground exists' in its output",
           "found" if "ground exists" in text else text[-300:])
-    first_wall = {}
+    first_wall, placed_at = {}, {}
     for mu in CASES:
         out = case_dir(runs, mu)
         console = (out / "console.txt").read_text()
@@ -211,7 +228,8 @@ def main():
         check(first_wall[mu] > 0, f"case {mu} wall time [s]", "> 0", first_wall[mu])
         sc = epb_post.read_scene(out)
         placed = float(re.search(r"placed at face x = (\S+) m", (out / "log.tunnel").read_text()).group(1))
-        check_cost(out, placed / sc["lambda"], 0.4)
+        placed_at[mu] = placed / sc["lambda"]
+        check_cost(out, placed_at[mu], 0.4)
     plots = runs / "tiny" / "plots"
     for name in ("settlement_all.png", "points_vertical.png", "ground_profile.png"):
         check((plots / name).exists(), f"plot {name}", "written", "yes" if (plots / name).exists() else "missing")
@@ -257,7 +275,8 @@ def main():
         wall = float((out / "wall_time.txt").read_text())
         check(wall > first_wall[mu], f"case {mu}: wall time after the resumed run [s]",
               f"> the first run's {first_wall[mu]:.0f}", f"{wall:.0f}")
-        check_cost(out, 0.4, 0.5)
+        # both legs: the first's log kept as log.tunnel_leg1
+        check_cost(out, placed_at[mu], 0.5)
         print(f"case {mu}: {len(rows)} history rows")
 
     _, text = demo(runs, "0.4,0.5")
