@@ -13,6 +13,11 @@ Each conclusion keeps the rule study_report.py gave it; nothing is re-judged
 here.  Studies of one scene must have different seeds (the same ground
 twice is one realization), and every study must share the milestone and the
 deck variables (else they are not one study): both are refused in one line.
+--numerics NAME [NAME ...] names deck variables of the numerics (e.g.
+dt_frac) that may differ from one scene to another, each scene's setting
+measured against its chaos floor (doc/results/campaign.md); the realizations
+of one scene still share all of theirs, and the scene table gives each
+scene's.
 Writes resolution.md, resolution.csv (mean, spread, min, max per scene,
 conclusion and key), verdicts.csv and one figure per group of conclusions
 (surface, vertical, horizontal, forces).
@@ -55,20 +60,33 @@ def load(path):
             "values": epb_post.read_rows(d / "conclusion_values.csv")}
 
 
-def check_one_study(reports):
-    """Refuse a mix that is not one study: other milestones, deck variables,
-    excavation modes or readings, or one ground counted twice in a scene."""
+def physics(variables, numerics):
+    """A report's deck variables (study.csv's text: NAME=VALUE words, or
+    none) less those of the numerics that may differ between scenes."""
+    kept = [w for w in variables.split() if w.split("=")[0] not in numerics and w != "none"]
+    return " ".join(kept) or "none"
+
+
+def check_one_study(reports, numerics=()):
+    """Refuse a mix that is not one study: other milestones, deck variables
+    (but the numerics' between scenes), excavation modes or readings, or one
+    ground counted twice in a scene."""
     for key in ("milestone", "variables", "cases", "excavation", "readings"):
-        seen = {r[key] for r in reports}
+        seen = {physics(r[key], numerics) if key == "variables" else r[key] for r in reports}
         if len(seen) > 1:
             sys.exit(f"resolution_report.py: the reports differ in {key} ("
-                     + "; ".join(f"{r['dir']}: '{r[key]}'" for r in reports) + "): report them apart")
+                     + "; ".join(f"{r['dir']}: '{r[key]}'" for r in reports) + "): report them apart"
+                     + (" (or name the numerics' variables that may differ between scenes: --numerics NAME)"
+                        if key == "variables" and not numerics else ""))
     resolution = {}
     for r in reports:
         first = resolution.setdefault(r["scene"], r)
         if first["D_over_d50"] != r["D_over_d50"]:
             sys.exit(f"resolution_report.py: scene {r['scene']} at D / d50 {first['D_over_d50']:g} ({first['dir']}) "
                      f"and {r['D_over_d50']:g} ({r['dir']}): one name, two resolutions")
+        if first["variables"] != r["variables"]:
+            sys.exit(f"resolution_report.py: scene {r['scene']} with deck variables '{first['variables']}' "
+                     f"({first['dir']}) and '{r['variables']}' ({r['dir']}): the realizations of a scene share them")
     seen = {}
     for r in reports:
         k = (r["scene"], r["seed"])
@@ -96,7 +114,7 @@ def gather(reports):
     scenes = {}
     for r in reports:
         s = scenes.setdefault(r["scene"], {"D_over_d50": r["D_over_d50"], "particles": [], "slot_d50": r["slot_d50"],
-                                           "seeds": [], "verdicts": {}, "values": {}})
+                                           "variables": r["variables"], "seeds": [], "verdicts": {}, "values": {}})
         s["particles"].append(r["particles"])
         s["seeds"].append(r["seed"])
         for c in r["conclusions"]:
@@ -171,9 +189,11 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("reports", nargs="+", type=pathlib.Path)
     ap.add_argument("--out", type=pathlib.Path, required=True)
+    ap.add_argument("--numerics", nargs="+", default=[], metavar="NAME",
+                    help="deck variables of the numerics that may differ between scenes (e.g. dt_frac)")
     a = ap.parse_args(argv)
     reports = [load(p) for p in a.reports]
-    check_one_study(reports)
+    check_one_study(reports, set(a.numerics))
     scenes = gather(reports)
     # every conclusion any report has, in report order (a report leaves out a
     # row it had too few cases for)
@@ -196,11 +216,14 @@ def main(argv=None):
     figures = plot_groups(scenes, texts, a.out)
     md = ["# The study across realizations and resolution", "",
           f"Milestone {reports[0]['milestone']} m; excavation {reports[0]['excavation']}; readings: "
-          f"{reports[0]['readings']}; deck variables beside the defaults: {reports[0]['variables']}.  "
-          "Written by `post/resolution_report.py` from the reports of `post/study_report.py`:", ""]
-    md += ["| scene | D / d50 | slot [d50] | particles | realizations (ground seeds) |", "|---|---|---|---|---|"]
+          f"{reports[0]['readings']}; deck variables beside the defaults: "
+          + (f"{physics(reports[0]['variables'], a.numerics)} in every scene, and per scene as the table "
+             f"gives them (the numerics: {', '.join(a.numerics)})" if a.numerics else reports[0]["variables"])
+          + ".  Written by `post/resolution_report.py` from the reports of `post/study_report.py`:", ""]
+    md += ["| scene | D / d50 | slot [d50] | particles | realizations (ground seeds) | deck variables |",
+           "|---|---|---|---|---|---|"]
     md += [f"| {n} | {s['D_over_d50']:g} | {s['slot_d50']} | {', '.join(map(str, s['particles']))} | "
-           f"{len(s['seeds'])} ({', '.join(s['seeds'])}) |" for n, s in scenes.items()]
+           f"{len(s['seeds'])} ({', '.join(s['seeds'])}) | {s['variables']} |" for n, s in scenes.items()]
     md += ["", "Verdict per scene: the paper's conclusion holds in every realization, in some, or in none "
            "(held / judged); the rules are study_report.py's.", "",
            "| id | conclusion | " + " | ".join(scenes) + " | at the finest scenes |",

@@ -18,6 +18,7 @@ the mix in one line.
 """
 import math
 import pathlib
+import shutil
 import subprocess
 import sys
 
@@ -35,13 +36,15 @@ EXPECTED_IDS = ["S1", "S2", "S3", "S4", "S5", "S6", "V1", "V2", "V3", "H1", "H2"
 
 def tiny_study(study, ground):
     """The four cases on one ground, then its report (study/report)."""
+    physics = {"speed": 0.4, "chamber_length": 0.25, "obs_x": OBS_X}
     for mu in (0.5, 0.3, 0.1, 0.0):
         out = study / f"tunnel_mu{mu:g}"
         out.mkdir()
+        # the record post/run_demo.py keeps of the variables beside the defaults
+        (out / "tunnel_vars.txt").write_text("".join(f"{k}={v}\n" for k, v in sorted(physics.items())))
         run(DECKS / "tunnel/in.tunnel",
-            {"scene": "tiny", "ground": ground, "out": out, "mu_cond": mu, "speed": 0.4, "chamber_length": 0.25,
-             "obs_x": OBS_X, "milestones": MILESTONES, "last_milestone": MILESTONES[-1], "python": sys.executable,
-             "progress": 100000},
+            {"scene": "tiny", "ground": ground, "out": out, "mu_cond": mu, **physics, "milestones": MILESTONES,
+             "last_milestone": MILESTONES[-1], "python": sys.executable, "progress": 100000},
             np=NP, cwd=out, timeout=900)
     p = subprocess.run([sys.executable, str(POST / "study_report.py"), str(study), *READINGS],
                        capture_output=True, text=True)
@@ -159,6 +162,26 @@ def realizations():
     lines = p.stderr.strip().splitlines()
     check(p.returncode != 0 and len(lines) == 1 and "twice" in p.stderr, "one ground counted twice",
           "refused in one line", f"exit {p.returncode}, stderr {p.stderr.strip()[-200:]!r}")
+    # the second report as a finer scene's run at another time step would
+    # read (its study.csv's scene and deck variables relabelled): refused as
+    # another study, taken with --numerics dt_frac, each scene's variables given
+    finer = workdir("finer_scene") / "report"
+    shutil.copytree(reps[1], finer)
+    study = epb_post.read_rows(finer / "study.csv")
+    study[0].update(scene="tiny_dt", variables=study[0]["variables"] + " dt_frac=0.2")
+    epb_post.write_csv(finer / "study.csv", list(study[0]), [list(study[0].values())])
+    both = [sys.executable, str(POST / "resolution_report.py"), str(reps[0]), str(finer)]
+    p = subprocess.run([*both, "--out", str(out / "numerics_refused")], capture_output=True, text=True)
+    lines = p.stderr.strip().splitlines()
+    check(p.returncode != 0 and len(lines) == 1 and "differ in variables" in p.stderr and "--numerics" in p.stderr,
+          "two scenes at other time steps, no --numerics", "refused in one line, naming --numerics",
+          f"exit {p.returncode}, stderr {p.stderr.strip()[-200:]!r}")
+    p = subprocess.run([*both, "--numerics", "dt_frac", "--out", str(out / "numerics")], capture_output=True, text=True)
+    check(p.returncode == 0, "the same with --numerics dt_frac: exit status", 0, f"{p.returncode} {p.stderr[-300:]}")
+    md = (out / "numerics" / "resolution.md").read_text() if p.returncode == 0 else ""
+    row = next((ln for ln in md.splitlines() if ln.startswith("| tiny_dt |")), "")
+    check(row.rstrip().endswith(f"| {study[0]['variables']} |"), "the scene table's row of the relabelled scene",
+          f"its deck variables, {study[0]['variables']}", row or "no row")
 
 
 def _finite(text):
