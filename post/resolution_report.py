@@ -13,6 +13,8 @@ Each conclusion keeps the rule study_report.py gave it; nothing is re-judged
 here.  Studies of one scene must have different seeds (the same ground
 twice is one realization), and every study must share the milestone and the
 deck variables (else they are not one study): both are refused in one line.
+The realizations of a scene share their cases; a scene may have run fewer
+(a costly scene's first cases) and judges each conclusion on those.
 --numerics NAME [NAME ...] names deck variables of the numerics (e.g.
 dt_frac) that may differ from one scene to another, each scene's setting
 measured against its chaos floor (doc/results/campaign.md); the realizations
@@ -71,7 +73,7 @@ def check_one_study(reports, numerics=()):
     """Refuse a mix that is not one study: other milestones, deck variables
     (but the numerics' between scenes), excavation modes or readings, or one
     ground counted twice in a scene."""
-    for key in ("milestone", "variables", "cases", "excavation", "readings"):
+    for key in ("milestone", "variables", "excavation", "readings"):
         seen = {physics(r[key], numerics) if key == "variables" else r[key] for r in reports}
         if len(seen) > 1:
             sys.exit(f"resolution_report.py: the reports differ in {key} ("
@@ -84,9 +86,10 @@ def check_one_study(reports, numerics=()):
         if first["D_over_d50"] != r["D_over_d50"]:
             sys.exit(f"resolution_report.py: scene {r['scene']} at D / d50 {first['D_over_d50']:g} ({first['dir']}) "
                      f"and {r['D_over_d50']:g} ({r['dir']}): one name, two resolutions")
-        if first["variables"] != r["variables"]:
-            sys.exit(f"resolution_report.py: scene {r['scene']} with deck variables '{first['variables']}' "
-                     f"({first['dir']}) and '{r['variables']}' ({r['dir']}): the realizations of a scene share them")
+        for key, what in (("variables", "deck variables"), ("cases", "cases")):
+            if first[key] != r[key]:
+                sys.exit(f"resolution_report.py: scene {r['scene']} with {what} '{first[key]}' ({first['dir']}) "
+                         f"and '{r[key]}' ({r['dir']}): the realizations of a scene share them")
     seen = {}
     for r in reports:
         k = (r["scene"], r["seed"])
@@ -114,7 +117,7 @@ def gather(reports):
     scenes = {}
     for r in reports:
         s = scenes.setdefault(r["scene"], {"D_over_d50": r["D_over_d50"], "particles": [], "slot_d50": r["slot_d50"],
-                                           "variables": r["variables"], "seeds": [], "verdicts": {}, "values": {}})
+                                           "variables": r["variables"], "cases": r["cases"], "seeds": [], "verdicts": {}, "values": {}})
         s["particles"].append(r["particles"])
         s["seeds"].append(r["seed"])
         for c in r["conclusions"]:
@@ -220,10 +223,14 @@ def main(argv=None):
           + (f"{physics(reports[0]['variables'], a.numerics)} in every scene, and per scene as the table "
              f"gives them (the numerics: {', '.join(a.numerics)})" if a.numerics else reports[0]["variables"])
           + ".  Written by `post/resolution_report.py` from the reports of `post/study_report.py`:", ""]
-    md += ["| scene | D / d50 | slot [d50] | particles | realizations (ground seeds) | deck variables |",
-           "|---|---|---|---|---|---|"]
+    md += ["| scene | D / d50 | slot [d50] | particles | realizations (ground seeds) | cases (mu_cond) | deck variables |",
+           "|---|---|---|---|---|---|---|"]
     md += [f"| {n} | {s['D_over_d50']:g} | {s['slot_d50']} | {', '.join(map(str, s['particles']))} | "
-           f"{len(s['seeds'])} ({', '.join(s['seeds'])}) | {s['variables']} |" for n, s in scenes.items()]
+           f"{len(s['seeds'])} ({', '.join(s['seeds'])}) | {s['cases']} | {s['variables']} |"
+           for n, s in scenes.items()]
+    if len({s["cases"] for s in scenes.values()}) > 1:
+        md += ["", "The scenes ran different cases: a scene judges each conclusion on the cases it ran "
+               "(study_report.py's rules; a conclusion that needs a case it lacks is not measured there)."]
     md += ["", "Verdict per scene: the paper's conclusion holds in every realization, in some, or in none "
            "(held / judged); the rules are study_report.py's.", "",
            "| id | conclusion | " + " | ".join(scenes) + " | at the finest scenes |",

@@ -182,6 +182,46 @@ def realizations():
     row = next((ln for ln in md.splitlines() if ln.startswith("| tiny_dt |")), "")
     check(row.rstrip().endswith(f"| {study[0]['variables']} |"), "the scene table's row of the relabelled scene",
           f"its deck variables, {study[0]['variables']}", row or "no row")
+    fewer_cases(reps, out)
+
+
+def fewer_cases(reps, out):
+    """A costly scene that ran two cases (0.5 and 0): its report, of the
+    second ground's cases 0.5 and 0 alone, relabelled as another scene.
+    Beside the four-case scene it is taken, each conclusion that needs a
+    case it lacks not measured there and every other verdict class its
+    report's; two realizations of one scene with other cases are refused."""
+    two = workdir("two_cases")
+    (two / "ground").symlink_to(reps[1].parent / "ground")
+    for mu in ("0.5", "0"):
+        (two / f"tunnel_mu{mu}").symlink_to(reps[1].parent / f"tunnel_mu{mu}")
+    p = subprocess.run([sys.executable, str(POST / "study_report.py"), str(two), *READINGS],
+                       capture_output=True, text=True)
+    check(p.returncode == 0, "study_report.py on cases 0.5 and 0: exit status", 0, f"{p.returncode} {p.stderr[-300:]}")
+    study = epb_post.read_rows(two / "report" / "study.csv")
+    check(study[0]["cases"] == "0.5 0", "the two-case report's cases", "0.5 0", study[0]["cases"])
+    study[0].update(scene="tiny_two")
+    epb_post.write_csv(two / "report" / "study.csv", list(study[0]), [list(study[0].values())])
+    p = subprocess.run([sys.executable, str(POST / "resolution_report.py"), str(reps[0]), str(two),
+                        "--out", str(out / "two_cases")], capture_output=True, text=True)
+    check(p.returncode == 0, "a four-case and a two-case scene: exit status", 0, f"{p.returncode} {p.stderr[-300:]}")
+    mine = {c["id"]: c["verdict"] for c in epb_post.read_rows(two / "report" / "conclusions.csv")}
+    rows = epb_post.read_rows(out / "two_cases" / "verdicts.csv") if p.returncode == 0 else []
+    wrong = [f"{r['id']}: {r['tiny_two']} (its report: {mine[r['id']]})" for r in rows
+             if (r["tiny_two"] == "not measured") != (mine[r["id"]] == "not measured")
+             or (mine[r["id"]] == "holds") != r["tiny_two"].startswith("every")]
+    check(rows and mine.get("S4") == "not measured" and not wrong,
+          "the two-case scene's verdicts (S4 needs friction 0.3: not measured)", "its report's, S4 not measured",
+          "; ".join(wrong) or f"S4 {mine.get('S4')}, {len(rows)} rows")
+    # relabelled as the first scene's third realization: one scene, two case lists
+    study[0].update(scene="tiny", seed="3")
+    epb_post.write_csv(two / "report" / "study.csv", list(study[0]), [list(study[0].values())])
+    p = subprocess.run([sys.executable, str(POST / "resolution_report.py"), str(reps[0]), str(two),
+                        "--out", str(out / "two_cases_mixed")], capture_output=True, text=True)
+    lines = p.stderr.strip().splitlines()
+    check(p.returncode != 0 and len(lines) == 1 and "share them" in p.stderr,
+          "two realizations of one scene with other cases", "refused in one line",
+          f"exit {p.returncode}, stderr {p.stderr.strip()[-200:]!r}")
 
 
 def _finite(text):
