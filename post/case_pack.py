@@ -16,6 +16,12 @@ absolute path taken out (the logs then name the case's files relative to
 the runs folder, as a committed log does).  Unpacking refuses a folder that already
 holds a restart (the case there may be further on): move it away first.
 Paths in the pack are relative to the case folder.
+
+The VTK files of the milestones (vtk/*.vtp) are left out: they are made
+from the pack's own dumps (post/write_pvd.py) and were 60 % of a medium
+case's pack.  Unpacking writes them again, with the case's speed and
+lining (its tunnel_vars.txt, else the deck's defaults) and its last
+milestone (milestones.txt), as a straight run to that milestone writes them.
 """
 import argparse
 import io
@@ -27,6 +33,7 @@ import tarfile
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import epb_post  # noqa: E402
 import run_demo  # noqa: E402
+import write_pvd  # noqa: E402
 
 RESTARTS = ("tunnel_a.restart", "tunnel_b.restart", "tunnel_end.restart")
 
@@ -48,10 +55,34 @@ def pack(case, dest, exe):
             # regular files only, not the pack itself nor a file a stop left half written
             if not f.is_file() or f.is_symlink() or f.resolve() in skip or f.name.endswith(".part"):
                 continue
+            if rebuilt_on_unpack(f.relative_to(case)):
+                continue
             if f.name not in RESTARTS or f == newest:
                 add(tar, f, str(f.relative_to(case)), prefix)
     os.replace(tmp, dest)
     print(f"case_pack: {case} -> {dest} ({dest.stat().st_size / 1e6:.1f} MB, restart {newest.name})")
+
+
+def rebuilt_on_unpack(name):
+    """A milestone's VTK file: made from the dumps, not packed."""
+    return name.parts[0] == "vtk" and name.suffix == ".vtp"
+
+
+def rebuild_vtk(case):
+    """The case's vtk/ from its dumps, with the deck variables it ran with."""
+    if not write_pvd.milestone_dumps(case):
+        return
+    given = dict(ln.split("=", 1) for ln in (case / "tunnel_vars.txt").read_text().split()) \
+        if (case / "tunnel_vars.txt").exists() else {}
+    milestones = case / "milestones.txt"
+    last = max(map(float, milestones.read_text().split())) if milestones.exists() else None
+    options = {"last_milestone": last}
+    if "speed" in given:
+        options["speed"] = float(given["speed"])
+    if "lining" in given:
+        options["lining"] = given["lining"]
+    entries = write_pvd.write_series(case, **options)
+    print(f"case_pack: vtk/ written from the dumps of {len(entries['particles'])} milestone(s) (post/write_pvd.py)")
 
 
 def add(tar, f, name, prefix):
@@ -80,6 +111,7 @@ def unpack(src, case):
                 sys.exit(f"case_pack: '{src}' holds '{m.name}', not a plain file or folder (a link?): refused")
         tar.extractall(case)
     print(f"case_pack: {src} -> {case}")
+    rebuild_vtk(case)
 
 
 def main(argv=None):

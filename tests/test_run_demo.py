@@ -37,6 +37,7 @@ import re
 import signal
 import subprocess
 import sys
+import tarfile
 import time
 
 import numpy as np
@@ -174,6 +175,9 @@ def kill_and_resume():
     for cmd in (["pack", str(killed), str(pack), "--exe", EXE], ["unpack", str(pack), str(case_dir(moved_runs, mu))]):
         q = subprocess.run([sys.executable, str(POST / "case_pack.py"), *cmd], capture_output=True, text=True)
         check(q.returncode == 0, f"case_pack.py {cmd[0]}: exit status", 0, f"{q.returncode}: {q.stdout}{q.stderr}")
+    with tarfile.open(pack) as tar:
+        vtp = [n for n in tar.getnames() if n.endswith(".vtp")]
+    check(not vtp, "VTK files in the pack (made again from its dumps)", "none", ", ".join(vtp) or "none")
     killed = case_dir(moved_runs, mu)
     history_file = killed / "history.csv"
     p = subprocess.run([*args, "--runs", str(moved_runs)], capture_output=True, text=True, timeout=900)
@@ -205,6 +209,12 @@ def kill_and_resume():
     for name in ("field_0.5.dump", "contacts_0.5.dump"):
         same = (straight / name).read_bytes() == (killed / name).read_bytes()
         check(same, f"{name}, resumed against straight ({NP} rank(s))", "identical", "identical" if same else "differs")
+    # the VTK files: written again at unpacking or by the resumed deck
+    names = sorted(f.name for f in (straight / "vtk").iterdir())
+    differ = [n for n in names if not (killed / "vtk" / n).exists()
+              or (straight / "vtk" / n).read_bytes() != (killed / "vtk" / n).read_bytes()]
+    check(len(names) >= 9 and not differ, f"vtk/ of the resumed case against the straight run's ({NP} rank(s))",
+          f"the {len(names)} files identical", f"differ or missing: {', '.join(differ)}" if differ else len(names))
 
 
 def main():
