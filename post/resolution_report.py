@@ -139,10 +139,30 @@ def statistics(values):
 def trend(classes):
     """Where the verdict stands at the finest scenes: the last two judged scenes agree or not."""
     judged = [c for c in classes if c[0] != "not measured"]
+    if not judged:
+        return "not measured"
     if len(judged) < 2:
         return "one scene judged: no trend"
     a, b = judged[-2][0], judged[-1][0]
     return "same at the two finest scenes judged" if a == b else f"still moving ({a} -> {b})"
+
+
+def across_scenes(classes, names):
+    """The verdict over every scene judged: it holds on every ground of every
+    scene, fails on every ground of every scene (a failure no realization's
+    spread closes), flips between scenes, or is decided by the realization
+    in the scenes that name 'some'."""
+    judged = [(n, c[0]) for n, c in zip(names, classes) if c[0] != "not measured"]
+    words = {w for _, w in judged}
+    if not judged:
+        return "not measured"
+    if words == {"every"}:
+        return "holds on every ground"
+    if words == {"none"}:
+        return "fails on every ground"
+    if "some" in words:
+        return "decided by the realization (" + ", ".join(n for n, w in judged if w == "some") + ")"
+    return "flips (" + ", ".join(f"{n}: {w}" for n, w in judged) + ")"
 
 
 def plot_groups(scenes, texts, out):
@@ -213,9 +233,9 @@ def main(argv=None):
     epb_post.write_csv(a.out / "resolution.csv", ["scene", "D_over_d50", "realizations", "id", "key_kind", "key",
                                                   "mean", "spread", "min", "max", "n"], rows)
     classes = {cid: [verdict_class(s["verdicts"].get(cid, [])) for s in scenes.values()] for cid in texts}
-    epb_post.write_csv(a.out / "verdicts.csv", ["id", "conclusion"] + list(scenes) + ["trend"],
-                       [(cid, texts[cid]["conclusion"], *[f"{w} ({h}/{n})" if n else w for w, h, n in cl], trend(cl))
-                        for cid, cl in classes.items()])
+    epb_post.write_csv(a.out / "verdicts.csv", ["id", "conclusion"] + list(scenes) + ["across", "trend"],
+                       [(cid, texts[cid]["conclusion"], *[f"{w} ({h}/{n})" if n else w for w, h, n in cl],
+                         across_scenes(cl, list(scenes)), trend(cl)) for cid, cl in classes.items()])
     figures = plot_groups(scenes, texts, a.out)
     md = ["# The study across realizations and resolution", "",
           f"Milestone {reports[0]['milestone']} m; excavation {reports[0]['excavation']}; readings: "
@@ -232,12 +252,15 @@ def main(argv=None):
         md += ["", "The scenes ran different cases: a scene judges each conclusion on the cases it ran "
                "(study_report.py's rules; a conclusion that needs a case it lacks is not measured there)."]
     md += ["", "Verdict per scene: the paper's conclusion holds in every realization, in some, or in none "
-           "(held / judged); the rules are study_report.py's.", "",
-           "| id | conclusion | " + " | ".join(scenes) + " | at the finest scenes |",
-           "|---|---|" + "---|" * len(scenes) + "---|"]
+           "(held / judged); the rules are study_report.py's.  Across the scenes: it holds on every ground of "
+           "every scene judged, fails on every ground (a failure the realizations' spread does not close), flips "
+           "from one scene to another, or is decided by the realization where a scene says 'some'.", "",
+           "| id | conclusion | " + " | ".join(scenes) + " | across the scenes | at the finest scenes |",
+           "|---|---|" + "---|" * len(scenes) + "---|---|"]
     for cid, cl in classes.items():
         cells = [f"{w} ({h}/{n})" if n else w for w, h, n in cl]
-        md.append(f"| {cid} | {texts[cid]['conclusion']} | " + " | ".join(cells) + f" | {trend(cl)} |")
+        md.append(f"| {cid} | {texts[cid]['conclusion']} | " + " | ".join(cells)
+                  + f" | {across_scenes(cl, list(scenes))} | {trend(cl)} |")
     md += ["", "Quantities: mean +/- standard deviation over realizations (one realization: no spread).", "",
            "| id | key | " + " | ".join(scenes) + " |", "|---|---|" + "---|" * len(scenes)]
     keys = sorted({(r[3], r[4], r[5]) for r in rows}, key=lambda k: (list(texts).index(k[0]), -float(k[2])))

@@ -5,7 +5,7 @@ and whether it holds at the scene size that was run.  Writes report.md,
 conclusions.csv, conclusion_values.csv and study.csv (the values at full
 precision and the scene, seed and particle count, which
 post/resolution_report.py gathers across realizations and scenes) and the figures (tunnel_results.py, plus the averaged pure
-rotation rate, doc/rotation_rate.md).
+rotation rate, doc/rotation_rate.md, and the excavation ratio and volume loss).
 
   study_report.py STUDY_DIR [--out DIR] [--milestone 1.4] [--advances 0.9,1.4,1.9]
                   [--converged 3.4] [--title TEXT]
@@ -578,6 +578,32 @@ def rotation_plot(at, out, plt):
     return means
 
 
+def excavation_plot(by_ms, out, plt):
+    """The excavation ratio against the face (history.csv) and the volume
+    loss at each milestone, one curve per case: what the chamber took
+    against what the face cut, and what the surface lost."""
+    fig, (ax_r, ax_v) = plt.subplots(1, 2, figsize=(9, 3.4))
+    for f, cases_ in by_ms.items():
+        done = [c for _, c in sorted(cases_.items()) if c.ok()]
+        if not done:
+            continue
+        h = done[0].hist
+        if "excavation_ratio" in h:
+            ax_r.plot(h["face_proto"], h["excavation_ratio"], lw=1, label=f"friction {f:g}")
+        ax_v.plot([c.ms for c in done], [c.volume_loss() for c in done], "o-", label=f"friction {f:g}")
+    ax_r.axhline(1.0, color="0.5", lw=0.8, ls="--")
+    ax_r.set(xlabel="face position [m, prototype]", ylabel="excavation ratio",
+             title="solid removed / solid the face swept")
+    ax_v.axhline(0.0, color="0.5", lw=0.8, ls="--")
+    ax_v.set(xlabel="face position [m, prototype]", ylabel="volume loss [%]",
+             title="surface trough / (D x advance)")
+    for ax in (ax_r, ax_v):
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "excavation.png", dpi=120)
+    plt.close(fig)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("study", type=pathlib.Path)
@@ -614,6 +640,7 @@ def main(argv=None):
         tunnel_results.main(reached + ["--out", str(out), "--milestone", f"{a.milestone:g}"],
                             read_field=read_field, read_contacts=read_contacts)
     apr = rotation_plot({f: c for f, c in at.items() if c.ok()}, out, plt)
+    excavation_plot(by_ms, out, plt)
     rows = conclusions(at, by_ms, advances, a.converged)
     epb_post.write_csv(out / "conclusions.csv", ["id", "conclusion", "quantity", "values", "verdict", "note", "paper"],
                        [(i, t, q, "; ".join(f"{k:g}: {fmt(v) if not isinstance(v, str) else v}" for k, v in vals.items()),
@@ -676,6 +703,7 @@ def main(argv=None):
     figs += [(f"field_mu{f:g}.png", f"Displacement fields, friction {f:g} (Fig. 7, 9)") for f in runs]
     figs += [(f"forces_mu{f:g}.png", f"Contact forces around the cutterhead, friction {f:g} (Fig. 10)") for f in runs]
     figs += [("rotation_rate.png", "Averaged pure rotation rate around the cutterhead")]
+    figs += [("excavation.png", "Excavation ratio against advance and volume loss at each milestone")]
     for name, caption in figs:
         if (out / name).exists():
             md += [f"## {caption}", "", f"![{caption}]({name})", ""]

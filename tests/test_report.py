@@ -94,6 +94,8 @@ def main():
     missing = [f for f in figures if not (rep / f).exists()]
     check(len(figures) >= 10 and not missing, "figures named in report.md that exist", ">= 10, none missing",
           f"{len(figures)} named, missing {missing}")
+    check("excavation.png" in figures, "the excavation ratio and volume loss figure in report.md", "named",
+          "not named")
     # cases that ran with different physics are not one study
     (study / "tunnel_mu0.5" / "tunnel_vars.txt").write_text("machine_friction_factor=0\n")
     (study / "tunnel_mu0" / "tunnel_vars.txt").write_text("machine_friction_factor=1\n")
@@ -182,7 +184,23 @@ def realizations():
     row = next((ln for ln in md.splitlines() if ln.startswith("| tiny_dt |")), "")
     check(row.rstrip().endswith(f"| {study[0]['variables']} |"), "the scene table's row of the relabelled scene",
           f"its deck variables, {study[0]['variables']}", row or "no row")
+    across_scenes(out / "numerics" / "verdicts.csv")
     fewer_cases(reps, out)
+
+
+def across_scenes(verdicts):
+    """The across-the-scenes column of two scenes (tiny, tiny_dt): what each
+    pair of verdict classes must give."""
+    wrong = []
+    for r in epb_post.read_rows(verdicts):
+        words = [r[s].split(" (")[0] for s in ("tiny", "tiny_dt") if r[s] != "not measured"]
+        want = ("not measured" if not words else "holds on every ground" if set(words) == {"every"} else
+                "fails on every ground" if set(words) == {"none"} else
+                "decided by the realization" if "some" in words else "flips")
+        if not r["across"].startswith(want):
+            wrong.append(f"{r['id']}: {r['across']!r} (want {want!r})")
+    check(not wrong, "across-the-scenes verdicts from the two scenes' classes", "all consistent",
+          "; ".join(wrong) or "all")
 
 
 def fewer_cases(reps, out):
