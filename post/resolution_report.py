@@ -21,7 +21,8 @@ measured against its chaos floor (doc/results/campaign.md); the realizations
 of one scene still share all of theirs, and the scene table gives each
 scene's.
 Writes resolution.md, resolution.csv (mean, spread, min, max per scene,
-conclusion and key), verdicts.csv and one figure per group of conclusions
+conclusion and key), verdicts.csv (the class per scene, across the scenes,
+the trend at the finest two) and one figure per group of conclusions
 (surface, vertical, horizontal, forces).
 """
 import argparse
