@@ -427,7 +427,7 @@ def write_outputs(a, ladder, out, rows, sems, failures, floor):
                  ", ".join(f"{k} {100 * x:.1f} %" for k, x in floor.items()) if floor else
                  "One realization: no floor measured (chaos alone moves a rerun; see bench/README.md)."))
     if a.fast_set:
-        head += (f" Every setting after the reference also runs with "
+        head += (" Every setting after the reference also runs with "
                  + ", ".join(f"{k} {x}" for k, x in a.fast_set.items()) + ".")
     md = [head, "", f"| {a.lever} | wall per run [s] | speed-up | " + "".join(f"{k} | " for k in ikeys)
           + " | ".join(keys) + " | " + " | ".join(f"error {k}" for k in ekeys) + " | inertial number |",
@@ -440,9 +440,7 @@ def write_outputs(a, ladder, out, rows, sems, failures, floor):
                   + f" | {i:.2g} |")
     md += [f"| {v:g} | {w:.1f} (stopped) | | failed: {why} |" for v, w, why in failures]
     (out / f"{name}.md").write_text("\n".join(md) + "\n")
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = epb_post.pyplot()
     fig, ax = plt.subplots(figsize=(5, 3.5))
     for k in ekeys:
         ax.plot([w for _, w, *_ in table[1:]], [100 * e[k] for *_, e, _ in table[1:]], "o-", label=k)

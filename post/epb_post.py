@@ -209,6 +209,15 @@ def planar_void_ratio_bands(p, nbands=10, x_margin=None):
     return edges[:-1], edges[1:], e, float(e_all)
 
 
+def pyplot():
+    """matplotlib.pyplot on the Agg backend: the figures are written to files,
+    headless (batch jobs, CI), and a tool that draws nothing need not load it."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
 def write_csv(path, header, rows):
     path = pathlib.Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

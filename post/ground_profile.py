@@ -39,9 +39,7 @@ def main(argv=None):
     labels = a.labels.split(",") if a.labels else [d.parent.name for d in a.dumps]
     if len(labels) != len(a.dumps):
         sys.exit(f"ground_profile.py: --labels gives {len(labels)} labels for {len(a.dumps)} dumps")
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = epb_post.pyplot()
     fig, ax = plt.subplots(figsize=(5, 5.5))
     rows = []
     for dump, label in zip(a.dumps, labels):

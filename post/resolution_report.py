@@ -113,6 +113,12 @@ def verdict_class(verdicts):
     return word, held, len(judged)
 
 
+def class_label(cls):
+    """A scene's verdict class as the tables print it: 'every (2/2)', or 'not measured'."""
+    word, held, judged = cls
+    return f"{word} ({held}/{judged})" if judged else word
+
+
 def gather(reports):
     """{scene: {...}} sorted by D/d50: the realizations, per-id verdicts and per-(id, key) values."""
     scenes = {}
@@ -167,9 +173,7 @@ def across_scenes(classes, names):
 
 
 def plot_groups(scenes, texts, out):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = epb_post.pyplot()
     figures = []
     ids = list(texts)
     for name, letters in GROUPS.items():
@@ -233,10 +237,12 @@ def main(argv=None):
             rows.append((name, f"{s['D_over_d50']:g}", len(s["seeds"]), cid, kind, key, m, sd, lo, hi, n))
     epb_post.write_csv(a.out / "resolution.csv", ["scene", "D_over_d50", "realizations", "id", "key_kind", "key",
                                                   "mean", "spread", "min", "max", "n"], rows)
-    classes = {cid: [verdict_class(s["verdicts"].get(cid, [])) for s in scenes.values()] for cid in texts}
-    epb_post.write_csv(a.out / "verdicts.csv", ["id", "conclusion"] + list(scenes) + ["across", "trend"],
-                       [(cid, texts[cid]["conclusion"], *[f"{w} ({h}/{n})" if n else w for w, h, n in cl],
-                         across_scenes(cl, list(scenes)), trend(cl)) for cid, cl in classes.items()])
+    verdict_rows = []
+    for cid in texts:
+        cl = [verdict_class(s["verdicts"].get(cid, [])) for s in scenes.values()]
+        verdict_rows.append((cid, texts[cid]["conclusion"], *map(class_label, cl),
+                             across_scenes(cl, list(scenes)), trend(cl)))
+    epb_post.write_csv(a.out / "verdicts.csv", ["id", "conclusion"] + list(scenes) + ["across", "trend"], verdict_rows)
     figures = plot_groups(scenes, texts, a.out)
     md = ["# The study across realizations and resolution", "",
           f"Milestone {reports[0]['milestone']} m; excavation {reports[0]['excavation']}; readings: "
@@ -258,10 +264,7 @@ def main(argv=None):
            "from one scene to another, or is decided by the realization where a scene says 'some'.", "",
            "| id | conclusion | " + " | ".join(scenes) + " | across the scenes | at the finest scenes |",
            "|---|---|" + "---|" * len(scenes) + "---|---|"]
-    for cid, cl in classes.items():
-        cells = [f"{w} ({h}/{n})" if n else w for w, h, n in cl]
-        md.append(f"| {cid} | {texts[cid]['conclusion']} | " + " | ".join(cells)
-                  + f" | {across_scenes(cl, list(scenes))} | {trend(cl)} |")
+    md += ["| " + " | ".join(row) + " |" for row in verdict_rows]
     md += ["", "Quantities: mean +/- standard deviation over realizations (one realization: no spread).", "",
            "| id | key | " + " | ".join(scenes) + " |", "|---|---|" + "---|" * len(scenes)]
     keys = sorted({(r[3], r[4], r[5]) for r in rows}, key=lambda k: (list(texts).index(k[0]), -float(k[2])))

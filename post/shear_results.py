@@ -47,9 +47,7 @@ def main(argv=None):
     ap.add_argument("runs", nargs="+", type=pathlib.Path)
     ap.add_argument("--out", type=pathlib.Path, required=True)
     a = ap.parse_args(argv)
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = epb_post.pyplot()
     a.out.mkdir(parents=True, exist_ok=True)
     fig, (ga, sa, va) = plt.subplots(1, 3, figsize=(12, 3.5))
     rows = []

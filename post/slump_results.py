@@ -42,9 +42,7 @@ def main(argv=None):
     ap.add_argument("runs", nargs="+", type=pathlib.Path)
     ap.add_argument("--out", type=pathlib.Path, required=True)
     a = ap.parse_args(argv)
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = epb_post.pyplot()
     a.out.mkdir(parents=True, exist_ok=True)
     fig, axes = plt.subplots(len(a.runs) + 1, 1, figsize=(8, 1.8 * (len(a.runs) + 1)))
     rows = []

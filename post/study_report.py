@@ -425,7 +425,7 @@ def conclusions(at, by_ms, advances=(0.9, 1.4, 1.9), converged=3.4):
             moved, asked = xs[-1] - xs[0], 0.5 * (series[-1][0] - series[0][0])
             holds = smax[-1] > smax[0] and moved >= asked
             vals = dict(zip((m for m, _ in series), smax))
-            where = (f"; its x: " + ", ".join(f"{m:g} m: {x:.3g} m" for (m, _), x in zip(series, xs))
+            where = ("; its x: " + ", ".join(f"{m:g} m: {x:.3g} m" for (m, _), x in zip(series, xs))
                      + f"; deeper and at least half the face's advance forward ({asked:.3g} m) asked")
         else:
             up = [c.max_upheaval() for _, c in series]
@@ -630,9 +630,7 @@ def main(argv=None):
     by_ms = {}
     for f, r in runs.items():
         by_ms[f] = {m: Case(r, m) for m, _ in tunnel_results.milestones(r)}
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = epb_post.pyplot()
     # the figures of the cases that reached the milestone (tunnel_results.py
     # refuses one that did not); the rows say which are not measured
     reached = [str(runs[f]) for f, c in at.items() if c.ok()]

@@ -123,9 +123,7 @@ def main(argv=None, read_field=epb_post.read_dump, read_contacts=epb_post.read_c
         ap.error(f"--labels gives {len(a.labels)} labels for {len(a.runs)} runs")
     runs = [r.resolve() for r in a.runs]
     check_milestone(runs, a.milestone)
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = epb_post.pyplot()
     a.out.mkdir(parents=True, exist_ok=True)
     labels = a.labels or [None] * len(runs)
     fig_all, ax_all = plt.subplots(figsize=(7, 4))

@@ -30,7 +30,6 @@ ERROR line in its output file, the report cancelled, not run.
   test_cluster.py slurm [--seed S]
 """
 import os
-import pathlib
 import random
 import re
 import shutil
@@ -264,7 +263,7 @@ def slurm_test():
         g2, c2, r2 = chain_ids(out)
         final = cluster.wait_final([g2, c2, r2], timeout=120, poll=1.0)
         by = {(j["JobName"], j.get("ArrayTaskId", "-")): j for j in final.values()}
-        cases = [by[(f"epb-case-tiny-1", t)]["JobState"] if (f"epb-case-tiny-1", t) in by else "?" for t in "0123"]
+        cases = [by[("epb-case-tiny-1", t)]["JobState"] if ("epb-case-tiny-1", t) in by else "?" for t in "0123"]
         check(set(cases) == {"FAILED"}, "the failing chain's cases", "FAILED x 4", cases)
         rep = by.get(("epb-report-tiny-1", "-"), {})
         check(rep.get("JobState") == "CANCELLED" and rep.get("RunTime") == "00:00:00",

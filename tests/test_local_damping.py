@@ -55,7 +55,6 @@ def main():
         check(float(nlocal.group(2)) == 9, "discs on the rank holding fewest", "9 of 18", nlocal.group(2))
     b = thermo_blocks(text)[-1]
     t = b["t"]
-    dt = t[1] - t[0]
     r = D50 / 2
     m = RHO * math.pi * r * r * T
     d_eq = m * G / KN
