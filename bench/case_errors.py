@@ -72,7 +72,7 @@ def main(argv=None):
         csv_rows.append((kind, str(d), f"{h:.3f}", *(f"{e[k]:.4g}" for k in keys),
                          "" if within is None else ("yes" if within else "no")))
     a.out.parent.mkdir(parents=True, exist_ok=True)
-    csv_path, md_path = (a.out.parent / (a.out.name + ext) for ext in (".csv", ".md"))  # the name may hold a dot
+    csv_path, md_path = epb_post.out_file(a.out, ".csv"), epb_post.out_file(a.out, ".md")
     head = ["kind", "case", "hours_per_metre", *keys, f"within_{a.factor:g}x_floor"]
     epb_post.write_csv(csv_path, head, csv_rows)
     md = [f"Written by `bench/case_errors.py`: errors against the reference at milestone {a.milestone:g} m "

@@ -69,12 +69,12 @@ def main(argv=None):
     print("\n".join(lines))
     if a.table:
         a.table.parent.mkdir(parents=True, exist_ok=True)
-        epb_post.write_csv(a.table.with_suffix(".csv"),
+        epb_post.write_csv(epb_post.out_file(a.table, ".csv"),
                           ["ranks", "seed", "skin", "chamber_pressure", "face_pressure", "wall_s"], rows)
         head = (f"# Chamber and face pressure over {a.seeds} skin realizations, 1 and 2 ranks\n\n"
                 "Tiny scene, the tests' drive (face 0.3 -> 0.6 m, rate mode), means over the second half; "
                 "made by `bench/chamber_spread.py`.\n\n")
-        a.table.with_suffix(".md").write_text(head + "\n".join(lines) + "\n")
+        epb_post.out_file(a.table, ".md").write_text(head + "\n".join(lines) + "\n")
 
 
 if __name__ == "__main__":

@@ -297,11 +297,17 @@ def curve_floor(realizations, mean):
 
 def curve_errors(curves, ref):
     """RMS (and, for the settlement, largest) difference of each curve from the
-    reference's, over the reference's largest |value|, on the reference's x."""
+    reference's, over the reference's largest |value|, on the reference's x.
+    A curve that misses a tenth of the reference's span or more (a run
+    stopped short) would be judged on the part it has: BadInput."""
     err = {}
     for k, (x, y) in curves.items():
         xr, yr = ref[k]
         inside = (xr >= x.min()) & (xr <= x.max())
+        covered = min(x.max(), xr.max()) - max(x.min(), xr.min())
+        if inside.sum() < 2 or covered < 0.9 * (xr.max() - xr.min()):
+            raise epb_post.BadInput(f"the {k} curve spans {x.min():.4g} to {x.max():.4g}, the reference's "
+                                    f"{xr.min():.4g} to {xr.max():.4g}: compare runs that went as far")
         d = on_grid(xr[inside], (x, y)) - yr[inside]
         scale = float(np.max(np.abs(yr))) or 1.0
         err[f"{k}_rms"] = float(np.sqrt(np.mean(d ** 2)) / scale)

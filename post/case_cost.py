@@ -39,23 +39,29 @@ def case_cost(case, to=None):
         log = log.with_suffix(".tunnel.xz")
     for f in (scene, log):
         if not f.exists():
-            sys.exit(f"case_cost: {case}: no {f.name} (a folder of decks/tunnel/in.tunnel asked)")
+            raise epb_post.BadInput(f"{case}: no {f.name} (a folder of decks/tunnel/in.tunnel asked)")
     sc = epb_post.read_scene(case)
     lam, d50 = sc["lambda"], sc["d50"]
     text = "".join(epb_post.read_log(f) for f in [*epb_post.leg_logs(case), log])
     runs = epb_post.loop_times(text)
     ranks = {n for _, n, _, _ in runs}
     if len(ranks) != 1:
-        sys.exit(f"case_cost: {case}: runs on {sorted(ranks) or 'no'} ranks in its logs (a Loop time line per "
-                 "finished run; a killed run has none); give a case of finished runs on one rank count")
+        raise epb_post.BadInput(f"{case}: runs on {sorted(ranks) or 'no'} ranks in its logs (a Loop time line "
+                                "per finished run; a killed run has none); give a case of finished runs on one "
+                                "rank count")
     steps_faces = face_by_step(text, log)
     (s0, x0), (s1, x1) = steps_faces[0], steps_faces[-1]
     steps = sum(k for _, _, k, _ in runs)
     seconds = sum(t for t, _, _, _ in runs)
+    if steps == 0:
+        raise epb_post.BadInput(f"{case}: no timed steps in its logs (only runs of 0 steps finished: a case "
+                                "stopped in its first leg has no cost yet)")
     # the face moves a fixed distance per step (fix tunnel_advance); the
     # travel is that of the runs timed, in prototype metres
     advance = steps * (x1 - x0) / (s1 - s0) / lam
     face_from = x0 / lam
+    if to is not None and to <= face_from:
+        raise epb_post.BadInput(f"{case}: --to {to:g} is not ahead of the face's start, {face_from:.3g} m")
     hours_per_metre = seconds / 3600.0 / advance
     hours_to = (to - face_from) * hours_per_metre if to is not None else float("nan")
     return [str(case), int(sc["particles"]), sc["diameter"] / d50, ranks.pop(), steps, seconds,
@@ -68,8 +74,8 @@ def face_by_step(text, log):
     printed to 8 digits where its progress lines give 4."""
     m = FIX_ID.search(text)
     if not m:
-        sys.exit(f"case_cost: {log}: no setup or progress line of fix tunnel_advance (not a tunnel case's log, "
-                 "or one run with -var progress 0)")
+        raise epb_post.BadInput(f"{log}: no setup or progress line of fix tunnel_advance (not a tunnel case's "
+                                "log, or one run with -var progress 0)")
     fix_id, head, rows = m.group(1), None, []
     for line in text.splitlines():
         cells = line.split()
@@ -86,7 +92,7 @@ def face_by_step(text, log):
         elif head and len(cells) == len(head) and cells[0].isdigit():
             rows.append((int(cells[0]), float(cells[col])))
     if len(rows) < 2 or rows[-1][0] == rows[0][0]:
-        sys.exit(f"case_cost: {log}: {len(rows)} thermo row(s) of a run, two steps apart or more needed")
+        raise epb_post.BadInput(f"{log}: {len(rows)} thermo row(s) of a run, two steps apart or more needed")
     return rows
 
 
@@ -107,12 +113,12 @@ def main(argv=None):
     print(table)
     if a.out:
         a.out.parent.mkdir(parents=True, exist_ok=True)
-        epb_post.write_csv(a.out.with_suffix(".csv"), HEADER, rows)
-        a.out.with_suffix(".md").write_text(
+        epb_post.write_csv(epb_post.out_file(a.out, ".csv"), HEADER, rows)
+        epb_post.out_file(a.out, ".md").write_text(
             "Written by `post/case_cost.py`: run time from each case's Loop time lines, advance from its steps "
             "and the face's travel per step (fix tunnel_advance's progress lines), in prototype metres.\n\n"
             + table + "\n")
-        print(f"wrote {a.out.with_suffix('.csv')} {a.out.with_suffix('.md')}")
+        print(f"wrote {epb_post.out_file(a.out, '.csv')} {epb_post.out_file(a.out, '.md')}")
 
 
 if __name__ == "__main__":

@@ -70,7 +70,7 @@ def rebuilt_on_unpack(name):
 
 def rebuild_vtk(case):
     """The case's vtk/ from its dumps, with the deck variables it ran with."""
-    if not write_pvd.milestone_dumps(case):
+    if not epb_post.milestone_dumps(case):
         return
     given = dict(ln.split("=", 1) for ln in (case / "tunnel_vars.txt").read_text().split()) \
         if (case / "tunnel_vars.txt").exists() else {}
@@ -102,13 +102,19 @@ def unpack(src, case):
     if any((case / r).exists() for r in RESTARTS):
         sys.exit(f"case_pack: '{case}' already holds a restart (its case may be further on than the pack): "
                  "move it away first")
-    case.mkdir(parents=True, exist_ok=True)
-    with tarfile.open(src, "r:xz") as tar:
+    try:
+        tar = tarfile.open(src, "r:xz")
+    except FileNotFoundError:
+        sys.exit(f"case_pack: no pack '{src}'")
+    except (tarfile.ReadError, EOFError, OSError) as e:
+        sys.exit(f"case_pack: '{src}' is not a pack (an xz tar of post/case_pack.py pack): {e}")
+    with tar:
         for m in tar.getmembers():
             if m.name.startswith(("/", "..")) or ".." in pathlib.PurePath(m.name).parts:
                 sys.exit(f"case_pack: '{src}' holds '{m.name}', outside its case folder: refused")
             if not (m.isfile() or m.isdir()):
                 sys.exit(f"case_pack: '{src}' holds '{m.name}', not a plain file or folder (a link?): refused")
+        case.mkdir(parents=True, exist_ok=True)
         tar.extractall(case)
     print(f"case_pack: {src} -> {case}")
     rebuild_vtk(case)

@@ -6,12 +6,23 @@ areas pi r^2, the 2D model's measure.  Readers take LIGGGHTS text dumps
 """
 import csv
 import lzma
+import os
 import pathlib
 import re
+import sys
 
 import numpy as np
 
 DECKS = pathlib.Path(__file__).resolve().parent.parent / "decks"
+
+
+class BadInput(SystemExit):
+    """An input file a post tool cannot use (missing, empty, cut short):
+    ends the tool with one line naming the tool and the file, as the tools'
+    own refusals do, wherever the reader was called from."""
+
+    def __init__(self, what):
+        super().__init__(f"{pathlib.Path(sys.argv[0]).name}: {what}")
 
 
 def mpi_prefix(np_):
@@ -100,27 +111,43 @@ def executable(path):
     found = shutil.which(path) if "/" not in path else (path if pathlib.Path(path).is_file() else None)
     if not found:
         raise argparse.ArgumentTypeError(f"no executable '{path}' (build it: cmake --build build)")
+    if not os.access(found, os.X_OK):
+        raise argparse.ArgumentTypeError(f"'{path}' is not executable (chmod +x, or give the built liggghts-epb)")
     return str(pathlib.Path(found).resolve())
+
+
+def milestone_dumps(run):
+    """[(face position [prototype m], its text as in the file names)] of
+    every field_<m>.dump of a case, by position (another field_*.dump, a
+    copy a user named, is not a milestone)."""
+    found = []
+    for f in pathlib.Path(run).glob("field_*.dump"):
+        text = f.name[len("field_"):-len(".dump")]
+        try:
+            found.append((float(text), text))
+        except ValueError:
+            continue
+    return sorted(found)
 
 
 def read_dump(path):
     """Last snapshot of a LIGGGHTS text dump, as {column: numpy array}, plus
-    'timestep'.  Raises ValueError naming the file when it holds no atoms."""
+    'timestep'.  A file that is not a dump, or whose snapshot is cut short,
+    is BadInput naming it."""
     path = pathlib.Path(path)
-    lines = path.read_text().splitlines()
+    lines = read_text(path).splitlines()
     starts = [i for i, l in enumerate(lines) if l.startswith("ITEM: TIMESTEP")]
     if not starts:
-        raise ValueError(f"{path}: not a LIGGGHTS dump (no 'ITEM: TIMESTEP')")
-    snaps = [read_snapshot(lines, s) for s in starts]
-    return snaps[-1]
+        raise BadInput(f"{path}: not a LIGGGHTS dump (no 'ITEM: TIMESTEP')")
+    return read_snapshot(lines, starts[-1], path)
 
 
 def read_data_atoms(path):
     """(id, type, diameter, x, z) of every disc in the Atoms section of a
     write_data file of atom_style sphere (id type diameter density x y z
-    ...).  Raises ValueError naming the file when it holds none."""
+    ...).  A file that holds none is BadInput naming it."""
     path = pathlib.Path(path)
-    lines = path.read_text().splitlines()
+    lines = read_text(path).splitlines()
     start = next((i for i, l in enumerate(lines) if l.strip() == "Atoms"), None)
     atoms = []
     for line in lines[start + 2:] if start is not None else []:
@@ -129,22 +156,36 @@ def read_data_atoms(path):
             break
         atoms.append((int(w[0]), int(w[1]), float(w[2]), float(w[4]), float(w[6])))
     if not atoms:
-        raise ValueError(f"{path}: no particles in an Atoms section")
+        raise BadInput(f"{path}: no particles in an Atoms section")
     return atoms
 
 
 def read_dump_series(path):
     """Every snapshot of a LIGGGHTS text dump, in order."""
-    lines = pathlib.Path(path).read_text().splitlines()
-    return [read_snapshot(lines, i) for i, l in enumerate(lines) if l.startswith("ITEM: TIMESTEP")]
+    lines = read_text(path).splitlines()
+    return [read_snapshot(lines, i, path) for i, l in enumerate(lines) if l.startswith("ITEM: TIMESTEP")]
 
 
-def read_snapshot(lines, start):
+def read_text(path):
+    """A file's text; a missing one is BadInput naming it."""
+    try:
+        return pathlib.Path(path).read_text()
+    except FileNotFoundError:
+        raise BadInput(f"{path}: no such file") from None
+
+
+def read_snapshot(lines, start, path):
+    """The snapshot whose 'ITEM: TIMESTEP' is lines[start]; one cut short
+    (a run stopped while it dumped) is BadInput naming path."""
     step = int(lines[start + 1])
     n = int(lines[start + 3])
-    head = next(i for i in range(start, len(lines)) if lines[i].startswith("ITEM: ATOMS"))
-    cols = lines[head].split()[2:]
-    data = np.array([l.split() for l in lines[head + 1:head + 1 + n]], dtype=float).reshape(n, len(cols))
+    head = next((i for i in range(start, len(lines)) if lines[i].startswith("ITEM: ATOMS")), None)
+    cols = lines[head].split()[2:] if head is not None else []
+    rows = [l.split() for l in lines[head + 1:head + 1 + n]] if head is not None else []
+    if len(rows) < n or any(len(r) != len(cols) for r in rows):
+        raise BadInput(f"{path}: the snapshot of step {step} is cut short ({n} atoms announced): "
+                       "a run stopped while it dumped; run the case on to write it again")
+    data = np.array(rows, dtype=float).reshape(n, len(cols))
     out = {c: data[:, k] for k, c in enumerate(cols)}
     out["timestep"] = step
     if "id" in out:
@@ -161,16 +202,19 @@ def read_contacts(path):
     force` (decks/tunnel/in.tunnel: x1 z1 x2 z2 id1 id2 fx fz), as {column:
     numpy array}; a dump of the deck before it wrote the ids (x1 z1 x2 z2 fx
     fz) reads without id1 and id2."""
-    lines = pathlib.Path(path).read_text().splitlines()
-    if not lines or not lines[0].startswith("ITEM: TIMESTEP"):
-        raise ValueError(f"{path}: not a LIGGGHTS local dump (no 'ITEM: TIMESTEP')")
-    head = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ENTRIES"))
+    lines = read_text(path).splitlines()
+    head = next((i for i, l in enumerate(lines) if l.startswith("ITEM: ENTRIES")), None)
+    if not lines or not lines[0].startswith("ITEM: TIMESTEP") or head is None:
+        raise BadInput(f"{path}: not a LIGGGHTS local dump (no 'ITEM: TIMESTEP' and 'ITEM: ENTRIES')")
     n = int(lines[3])
     ncol = len(lines[head].split()) - 2
     names = CONTACT_COLUMNS if ncol == 8 else tuple(c for c in CONTACT_COLUMNS if not c.startswith("id"))
     if ncol != len(names):
-        raise ValueError(f"{path}: {ncol} columns per contact, expected 8 ({' '.join(CONTACT_COLUMNS)})")
-    c = np.array([l.split() for l in lines[head + 1:head + 1 + n]], dtype=float).reshape(n, ncol)
+        raise BadInput(f"{path}: {ncol} columns per contact, expected 8 ({' '.join(CONTACT_COLUMNS)})")
+    rows = [l.split() for l in lines[head + 1:head + 1 + n]]
+    if len(rows) < n or any(len(r) != ncol for r in rows):
+        raise BadInput(f"{path}: cut short ({n} contacts announced): a run stopped while it dumped")
+    c = np.array(rows, dtype=float).reshape(n, ncol)
     return {name: c[:, k] for k, name in enumerate(names)}
 
 
@@ -216,6 +260,14 @@ def pyplot():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     return plt
+
+
+def out_file(out, ext):
+    """The file of extension ext (".csv", ".md", ".png") of a tool's --out
+    OUT: a name ending in one of those has it swapped, any other has ext
+    appended (a name may hold a dot: cost_dt0.2)."""
+    out = pathlib.Path(out)
+    return out.with_suffix(ext) if out.suffix in (".csv", ".md", ".png") else out.parent / (out.name + ext)
 
 
 def write_csv(path, header, rows):
@@ -287,18 +339,26 @@ def run_rate(text):
 
 def read_rows(path):
     """A CSV with a header as a list of {column: text} rows (the reports'
-    tables, read as written)."""
-    with pathlib.Path(path).open(newline="") as f:
-        return list(csv.DictReader(f))
+    tables, read as written); a missing file is BadInput naming it."""
+    try:
+        with pathlib.Path(path).open(newline="") as f:
+            return list(csv.DictReader(f))
+    except FileNotFoundError:
+        raise BadInput(f"{path}: no such file") from None
 
 
 def read_csv(path):
     """A CSV written by a deck or a post tool, as {column: numpy array}: a
-    column of numbers as floats, any other (a case label) as strings."""
-    with pathlib.Path(path).open() as f:
-        rows = list(csv.reader(l for l in f if not l.startswith("#")))
-    head = rows[0]
+    column of numbers as floats, any other (a case label) as strings.  A
+    missing file, or one with no row under its header (a run stopped before
+    its first output), is BadInput naming it."""
+    rows = [r for r in csv.reader(l for l in read_text(path).splitlines() if not l.startswith("#")) if r]
+    head = rows[0] if rows else []
     body = [r for r in rows[1:] if r != head]  # a resumed run repeats the header
+    if not body:
+        raise BadInput(f"{path}: no row under its header (a run stopped before its first output?)")
+    if any(len(r) != len(head) for r in body):
+        raise BadInput(f"{path}: a row of other length than its header (cut short while written?)")
 
     def column(k):
         cells = [r[k] for r in body]

@@ -88,7 +88,7 @@ def main(argv=None):
         table.append([r["layer"], r["discs"], r["steps"], f"{r['run_s']:.1f}", f"{per_10k:.3g}", f"{rate:.4g}",
                       f"{r.get('plate_stress', float('nan')):.6g}", f"{r.get('void_ratio', float('nan')):.6g}",
                       r["ranks"], r["log"]])
-    epb_post.write_csv(a.out.with_suffix(".csv"), header, table)
+    epb_post.write_csv(epb_post.out_file(a.out, ".csv"), header, table)
     total_s = sum(r["run_s"] for r in rows)
     lines = [f"Ground generation from {len(a.logs)} log(s) (post/ground_log.py): "
              f"{len(layers)} layers finished" + (f", missing {missing}" if missing else "") +
@@ -101,7 +101,7 @@ def main(argv=None):
         e = f"{r['void_ratio']:.4f}" if "void_ratio" in r else ""
         lines.append(f"| {r['layer']} | {r['discs']} | {r['steps']} | {r['run_s'] / 60:.1f} | "
                      f"{r['per_10k']:.2f} | {stress} | {e} |")
-    a.out.with_suffix(".md").write_text("\n".join(lines) + "\n")
+    epb_post.out_file(a.out, ".md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
 

@@ -55,7 +55,7 @@ def main(argv=None):
         print(f"{label}: particles {len(p['x'])}  mean planar void ratio {e_all:.4f}  band spread +/-{spread:.4f}  "
               f"d50 {g['d50'] * 1e3:.2f} mm  Cu {g['Cu']:.3f}")
     a.out.parent.mkdir(parents=True, exist_ok=True)
-    epb_post.write_csv(a.out.with_suffix(".csv"), ["ground", "z_bottom_proto_m", "z_top_proto_m", "planar_void_ratio"],
+    epb_post.write_csv(epb_post.out_file(a.out, ".csv"), ["ground", "z_bottom_proto_m", "z_top_proto_m", "planar_void_ratio"],
                        rows)
     ax.axvline(a.target, color="k", ls="--", lw=0.8, label=f"target {a.target:g}")
     ax.set_xlabel("planar void ratio e = (A - A_solid) / A_solid [-]")
@@ -64,8 +64,8 @@ def main(argv=None):
                  fontsize=10)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(a.out.with_suffix(".png"), dpi=120)
-    print(f"wrote {a.out.with_suffix('.csv')} {a.out.with_suffix('.png')}")
+    fig.savefig(epb_post.out_file(a.out, ".png"), dpi=120)
+    print(f"wrote {epb_post.out_file(a.out, '.csv')} {epb_post.out_file(a.out, '.png')}")
 
 
 if __name__ == "__main__":

@@ -49,7 +49,11 @@ def report_dir(path):
 
 def load(path):
     d = report_dir(path)
-    study = epb_post.read_rows(d / "study.csv")[0]
+    rows = epb_post.read_rows(d / "study.csv")
+    if len(rows) != 1:
+        sys.exit(f"resolution_report.py: {d / 'study.csv'} holds {len(rows)} rows, one asked "
+                 "(post/study_report.py writes one)")
+    study = rows[0]
     scene = study["scene"] if study["scene"] != "not recorded" else f"D {study['D_over_d50']} d50"
     return {"dir": d, "scene": scene, "seed": study["seed"], "D_over_d50": float(study["D_over_d50"]),
             "particles": int(study["particles"]), "slot_d50": study["slot_d50"], "milestone": study["milestone"],

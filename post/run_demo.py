@@ -180,6 +180,15 @@ def calibration(a, run_dir):
     return out
 
 
+def numbers(ap, option, text):
+    """A comma-separated list of numbers of option; anything else stops the
+    driver before it runs or makes a folder."""
+    try:
+        return [float(x) for x in text.split(",")]
+    except ValueError:
+        ap.error(f"{option} {text!r} is not a comma-separated list of numbers")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--exe", required=True, type=epb_post.executable)
@@ -218,9 +227,13 @@ def main(argv=None):
         ap.error(f"--np {a.np} --side-by-side {a.side_by_side}: both must be >= 1")
     if a.seed < 1 or a.layers < 0:
         ap.error(f"--seed {a.seed} --layers {a.layers}: the seed must be >= 1 and the layers >= 0 (0: the scene's)")
+    a.milestones, cases = numbers(ap, "--milestones", a.milestones), numbers(ap, "--cases", a.cases)
+    if any(b <= m for m, b in zip(a.milestones, a.milestones[1:])):
+        ap.error(f"--milestones {','.join(f'{m:g}' for m in a.milestones)}: give them in increasing order")
+    if len({f"{mu:g}" for mu in cases}) < len(cases):
+        ap.error(f"--cases {','.join(f'{mu:g}' for mu in cases)}: a case given twice (both would run in one folder)")
     run_dir = (a.runs / study_name(a.scene, a.seed)).resolve()
     run_dir.mkdir(parents=True, exist_ok=True)
-    a.milestones = [float(m) for m in a.milestones.split(",")]
     t0 = time.time()
     if a.calibration:
         calibration(a, run_dir)
@@ -228,7 +241,6 @@ def main(argv=None):
     if not a.no_plots:
         subprocess.run([PY, str(ROOT / "post/ground_profile.py"), str(g / "ground.dump"),
                         "--out", str(run_dir / "plots/ground_profile")], check=True)
-    cases = [float(mu) for mu in a.cases.split(",")]
     with concurrent.futures.ThreadPoolExecutor(max_workers=a.side_by_side) as pool:
         runs = list(pool.map(lambda mu: tunnel(a, run_dir, g, mu), cases))
     if a.no_plots:

@@ -75,12 +75,19 @@ read_contacts = functools.lru_cache(maxsize=None)(epb_post.read_contacts)
 
 
 def cases(study):
-    """{friction: run dir} for the tunnel_mu<f> folders that finished (have history.csv)."""
+    """{friction: run dir} of the study's tunnel_mu<f> folders.  A folder
+    without its history.csv or scene.csv (a case not started, or stopped
+    before its first output) would drop out of the report unseen: refused."""
     out = {}
     for d in sorted(study.glob("tunnel_mu*")):
         mu = epb_post.friction_of(d)
-        if mu and (d / "history.csv").exists() and (d / "scene.csv").exists():
-            out[float(mu)] = d.resolve()
+        if not (mu and d.is_dir()):
+            continue
+        lacking = [n for n in ("history.csv", "scene.csv") if not (d / n).exists()]
+        if lacking:
+            sys.exit(f"study_report.py: {d} has no {' or '.join(lacking)} (not started, or stopped before its "
+                     "first output): run it on, or move it out of the study")
+        out[float(mu)] = d.resolve()
     return dict(sorted(out.items(), reverse=True))
 
 
@@ -187,7 +194,7 @@ class Case:
     """What the report needs of one run at one milestone, prototype units."""
 
     def __init__(self, run, milestone):
-        self.run, self.sc = run, epb_post.read_scene(run)
+        self.run, self.sc, self.want = run, epb_post.read_scene(run), milestone
         self.lam, self.D = self.sc["lambda"], self.sc["diameter"]
         self.hist = epb_post.read_csv(run / "history.csv")
         self.ms, self.field = nearest_milestone(run, milestone)
@@ -253,15 +260,17 @@ class Case:
         gone = epb_post.point_emptied(h, key[0]) & (h["face_proto"] <= face + 1e-9)
         return bool(gone.any())
 
-    def history_of(self, key, lo, hi, count_key=None):
+    def history_of(self, key, lo, hi, count_key=None, points=None):
         """An observation point's displacement [mm] over the history rows with
         the face in [lo, hi] (prototype m), while its particle count is the
-        initial one if count_key is given; empty if there are none."""
+        initial one if count_key is given, and while none of points (default:
+        key's own, 'a', 'b' or 'c') is emptied; empty if there are none."""
         h = self.hist
         sel = (h["face_proto"] >= lo) & (h["face_proto"] <= hi)
         if count_key:
             sel &= h[count_key] == h[count_key][0]
-        sel &= ~epb_post.point_emptied(h, key[0])
+        for name in points or key[0]:
+            sel &= ~epb_post.point_emptied(h, name)
         return h[key][sel] * 1e3 / self.lam
 
     def reaches(self, face):
@@ -379,9 +388,12 @@ def conclusions(at, by_ms, advances=(0.9, 1.4, 1.9), converged=3.4):
         rows.append((cid, text, quantity, values, verdict, note))
 
     def need(fs, cid, text, quantity):
-        missing = [f for f in fs if f not in at or not at[f].ok()]
-        if missing:
-            row(cid, text, quantity, {}, "not measured", f"case(s) {', '.join(f'{f:g}' for f in missing)} not run")
+        absent = [f"{f:g}" for f in fs if f not in at]
+        short = [f"{f:g}" for f in fs if f in at and not at[f].ok()]
+        if absent or short:
+            notes = ([f"case(s) {', '.join(absent)} not run"] if absent else []) + \
+                ([f"case(s) {', '.join(short)} short of {at[float(short[0])].want:g} m"] if short else [])
+            row(cid, text, quantity, {}, "not measured", "; ".join(notes))
             return False
         return True
 
@@ -479,10 +491,14 @@ def conclusions(at, by_ms, advances=(0.9, 1.4, 1.9), converged=3.4):
         if not c5.reaches(converged):
             row("V2", t, q, {}, "not measured", f"the drive at friction 0.5 ends before {converged:g} m")
         else:
-            diff = c5.history_of("bz", xo, converged) - c5.history_of("az", xo, converged)
-            v = {0.5: float(diff.min())}
-            row("V2", t, q, v, "holds" if diff.size and diff.min() > 0 else "does not hold",
-                f"B above A at every history row with the face from {xo:g} to {converged:g} m asked")
+            # the rows where both A and B still measure discs, so the two series pair up
+            diff = c5.history_of("bz", xo, converged, points="ab") - c5.history_of("az", xo, converged, points="ab")
+            if not diff.size:
+                row("V2", t, q, {}, "not measured",
+                    f"A or B emptied by the excavation before the face reached {xo:g} m")
+            else:
+                row("V2", t, q, {0.5: float(diff.min())}, "holds" if diff.min() > 0 else "does not hold",
+                    f"B above A at every history row with the face from {xo:g} to {converged:g} m asked")
     t, q = "Point C (axis) subsides rapidly over the last D before the face, in all cases", \
         "C's fall over the last D before the face reaches it [mm] (the largest |C| before in the note)"
     if need(FRICTIONS, "V3", t, q):
@@ -620,16 +636,23 @@ def main(argv=None):
         advances = tuple(float(x) for x in a.advances.split(","))
     except ValueError:
         sys.exit(f"study_report.py: --advances {a.advances!r} is not a comma-separated list of numbers")
-    out = (a.out or a.study / "report").resolve()
-    out.mkdir(parents=True, exist_ok=True)
+    if not a.study.is_dir():
+        sys.exit(f"study_report.py: study folder {a.study} does not exist")
     runs = cases(a.study)
     if not runs:
-        sys.exit(f"study_report.py: no finished tunnel_mu<friction> runs in {a.study}")
+        sys.exit(f"study_report.py: no tunnel_mu<friction> runs in {a.study}")
     variables = recorded_variables(runs)
     at = {f: Case(r, a.milestone) for f, r in runs.items()}
+    if not any(c.ok() for c in at.values()):
+        have = "; ".join(f"mu {f:g}: " + (", ".join(f"{m:g}" for m, _ in tunnel_results.milestones(r)) or "none")
+                         for f, r in runs.items())
+        sys.exit(f"study_report.py: --milestone {a.milestone:g}: no case has a field there ({have})")
+    excavation = excavation_of(at)
     by_ms = {}
     for f, r in runs.items():
         by_ms[f] = {m: Case(r, m) for m, _ in tunnel_results.milestones(r)}
+    out = (a.out or a.study / "report").resolve()
+    out.mkdir(parents=True, exist_ok=True)
     plt = epb_post.pyplot()
     # the figures of the cases that reached the milestone (tunnel_results.py
     # refuses one that did not); the rows say which are not measured
@@ -658,7 +681,7 @@ def main(argv=None):
     epb_post.write_csv(out / "study.csv", STUDY_COLUMNS,
                        [(made["scene"], made["seed"], f"{sc['lambda']:g}", int(sc["particles"]),
                          f"{sc['diameter'] / sc['d50']:.2f}", slot_d50(sc), f"{a.milestone:g}",
-                         " ".join(f"{f:g}" for f in runs), variables, measured, held, excavation_of(at),
+                         " ".join(f"{f:g}" for f in runs), variables, measured, held, excavation,
                          " ".join(f"{x:g}" for x in advances), f"{a.converged:g}")])
     md = [f"# {a.title or 'EPB soil-conditioning study'}", "",
           f"Cases (interparticle friction in the conditioning zone): {', '.join(f'{f:g}' for f in runs)}. "
@@ -668,7 +691,7 @@ def main(argv=None):
           f"{made['seed']}.  Figures at advance {a.milestone:g} m unless noted.",
           "", f"{held} of {measured} measured conclusions hold at this scene size "
           f"({len(rows) - measured} not measurable from the runs present).", ""]
-    md += [f"Deck variables beside the defaults (every case): {variables}.  Excavation: {excavation_of(at)} "
+    md += [f"Deck variables beside the defaults (every case): {variables}.  Excavation: {excavation} "
            f"(fix chamber_delete; doc/fix_chamber_delete.md).", ""]
     md += ["Readings: the fields at advance " + f"{a.milestone:g} m; the advance series (S4-S6) at "
            + ", ".join(f"{x:g}" for x in advances) + f" m; A and B once converged, with the face at {a.converged:g} m; "

@@ -25,7 +25,6 @@ the face (over the machine and the lined tunnel), positive ahead of it.
 """
 import argparse
 import pathlib
-import re
 import sys
 
 import numpy as np
@@ -41,11 +40,7 @@ PERCENTILE = 99  # the field plots' colour limit: this percentile of |u|
 
 def milestones(run):
     """[(advance [prototype m], field dump)] of a run, by advance."""
-    out = []
-    for f in run.glob("field_*.dump"):
-        m = re.match(r"field_(.+)\.dump", f.name)
-        out.append((float(m.group(1)), f))
-    return sorted(out)
+    return [(m, pathlib.Path(run) / f"field_{text}.dump") for m, text in epb_post.milestone_dumps(run)]
 
 
 def contacts_of(field_dump):
@@ -122,18 +117,28 @@ def main(argv=None, read_field=epb_post.read_dump, read_contacts=epb_post.read_c
     if a.labels and len(a.labels) != len(a.runs):
         ap.error(f"--labels gives {len(a.labels)} labels for {len(a.runs)} runs")
     runs = [r.resolve() for r in a.runs]
+    labels = a.labels or [None] * len(runs)
+    tags = [label_of(r, g) for r, g in zip(runs, labels)]
+    if len(set(tags)) < len(tags):
+        ap.error(f"the runs' labels repeat ({' '.join(tags)}): their files would overwrite each other; "
+                 "give --labels")
+    for run in runs:
+        lacking = [n for n in ("scene.csv", "history.csv") if not (run / n).exists()]
+        if lacking:
+            sys.exit(f"tunnel_results.py: {run} has no {' or '.join(lacking)}: not a tunnel case's folder")
     check_milestone(runs, a.milestone)
+    # read before anything is written: a file that cannot be used stops the tool first
+    scenes = [epb_post.read_scene(r) for r in runs]
+    histories = [epb_post.read_csv(r / "history.csv") for r in runs]
     plt = epb_post.pyplot()
     a.out.mkdir(parents=True, exist_ok=True)
-    labels = a.labels or [None] * len(runs)
     fig_all, ax_all = plt.subplots(figsize=(7, 4))
     all_rows = []
     fig_v, axes_v = plt.subplots(1, 3, figsize=(13, 3.8))
     fig_h, axes_h = plt.subplots(1, 2, figsize=(9.5, 3.8))
     point_rows = []
     obs_x = []
-    for run, given in zip(runs, labels):
-        sc = epb_post.read_scene(run)
+    for run, given, sc, h in zip(runs, labels, scenes, histories):
         lab, legend = label_of(run, given), legend_of(run, given)
         tag = lab.replace("=", "")
         fig, ax = plt.subplots(figsize=(7, 4))
@@ -154,7 +159,6 @@ def main(argv=None, read_field=epb_post.read_dump, read_contacts=epb_post.read_c
         fig.savefig(a.out / f"settlement_{tag}.png", dpi=120)
         plt.close(fig)
         epb_post.write_csv(a.out / f"settlement_{tag}.csv", ["milestone_m", "x_over_d", "settlement_mm"], rows)
-        h = epb_post.read_csv(run / "history.csv")
         face = h["face_proto"]
         conv = 1e3 / sc["lambda"]
         obs_x.append((sc["obs_x"] / sc["lambda"], float(face.max())))

@@ -20,7 +20,6 @@ which for a case of another run are given here.
 """
 import argparse
 import pathlib
-import re
 import sys
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
@@ -28,19 +27,6 @@ import epb_post  # noqa: E402
 import epb_vtk  # noqa: E402
 
 SERIES = ("particles", "machine", "forces")
-
-
-def milestone_dumps(run):
-    """[(face position [prototype m], its text as in the file names)] of
-    every field_<m>.dump of a case, by position."""
-    found = []
-    for f in pathlib.Path(run).glob("field_*.dump"):
-        m = re.fullmatch(r"field_(.+)\.dump", f.name)
-        try:
-            found.append((float(m.group(1)), m.group(1)))
-        except ValueError:
-            continue
-    return sorted(found)
 
 
 def machine_velocities(milestone, speed, last_milestone, lining):
@@ -70,7 +56,7 @@ def write_series(run, speed=0.1, last_milestone=None, lining="still", force=Fals
     lam = sc["lambda"]
     folder = run / "vtk"
     folder.mkdir(exist_ok=True)
-    ms = milestone_dumps(run)
+    ms = epb_post.milestone_dumps(run)
     if last_milestone is None:
         last_milestone = ms[-1][0] if ms else 0.0
     stls = sorted((run / "machine").glob("*.stl"))

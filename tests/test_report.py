@@ -96,6 +96,7 @@ def main():
           f"{len(figures)} named, missing {missing}")
     check("excavation.png" in figures, "the excavation ratio and volume loss figure in report.md", "named",
           "not named")
+    bad_inputs(study)
     # cases that ran with different physics are not one study
     (study / "tunnel_mu0.5" / "tunnel_vars.txt").write_text("machine_friction_factor=0\n")
     (study / "tunnel_mu0" / "tunnel_vars.txt").write_text("machine_friction_factor=1\n")
@@ -105,6 +106,39 @@ def main():
     check(p.returncode != 0 and len(lines) == 1 and "different deck variables" in p.stderr,
           "report of cases with different deck variables", "refused in one line",
           f"exit {p.returncode}, stderr {p.stderr.strip()[-200:]!r}")
+
+
+def bad_inputs(study):
+    """Inputs that would make the report silently wrong: a case folder with
+    no history (it would drop out unseen), a milestone no case reached, a
+    history with no row, a field dump cut short.  Each is refused in one
+    line naming what is wrong, before the report folder is made."""
+    spoilt = [("a case without history.csv", lambda s: (s / "tunnel_mu0.1" / "history.csv").unlink(), [],
+               "tunnel_mu0.1 has no history.csv"),
+              ("--milestone 0.55, which no case reached", lambda s: None, ["--milestone", "0.55"],
+               "--milestone 0.55"),
+              ("a history.csv with its header only",
+               lambda s: (s / "tunnel_mu0" / "history.csv").write_text(
+                   (s / "tunnel_mu0" / "history.csv").read_text().splitlines()[0] + "\n"), [],
+               "history.csv: no row"),
+              ("a field dump cut short",
+               lambda s: (s / "tunnel_mu0.3" / "field_0.5.dump").write_text(
+                   (s / "tunnel_mu0.3" / "field_0.5.dump").read_text()[:5000]), [], "field_0.5.dump")]
+    for what, spoil, extra, named in spoilt:
+        copy = workdir("study_spoilt")
+        for case in study.glob("tunnel_mu*"):
+            shutil.copytree(case, copy / case.name, ignore=shutil.ignore_patterns("vtk", "*.restart"))
+        spoil(copy)
+        args = dict(zip(READINGS[::2], READINGS[1::2]))
+        args.update(dict(zip(extra[::2], extra[1::2])))
+        p = subprocess.run([sys.executable, str(POST / "study_report.py"), str(copy), *sum(args.items(), ()),
+                            "--out", str(copy / "report")], capture_output=True, text=True)
+        lines = p.stderr.strip().splitlines()
+        check(p.returncode != 0 and len(lines) == 1 and named in lines[0] and "study_report.py" in lines[0],
+              f"report of a study with {what}", f"refused in one line naming '{named}'",
+              f"exit {p.returncode}, stderr {p.stderr.strip()[-300:]!r}")
+        check(not (copy / "report").exists(), f"report folder of the refused study ({what})", "not made",
+              "made" if (copy / "report").exists() else "not made")
 
 
 def realizations():

@@ -309,6 +309,31 @@ def main():
     err = p.stderr.strip().splitlines()
     check(p.returncode != 0 and len(err) == 1 and "plots: no scene.csv" in err[0], "case_cost.py on a plots folder",
           "exit != 0, one line naming the folder and scene.csv", f"exit {p.returncode}: {err}")
+    refusals_before_running()
+
+
+def refusals_before_running():
+    """Lists a driver cannot use, and a pack that is not there or not a
+    pack: one line naming the option or file, before any folder is made
+    (a mistyped case must not cost a ground's run first)."""
+    fresh = workdir("run_demo_refused")
+    for option, value, named in (("--cases", "0.5,O", "'0.5,O'"), ("--milestones", "0.9,1.4x", "'0.9,1.4x'"),
+                                 ("--milestones", "1.4,0.9", "increasing"), ("--cases", "0.5,0.50", "twice")):
+        p = subprocess.run([sys.executable, str(POST / "run_demo.py"), "--exe", EXE, "--scene", "tiny",
+                            "--runs", str(fresh / "runs"), option, value], capture_output=True, text=True)
+        err = p.stderr.strip().splitlines()
+        check(p.returncode != 0 and len(err[-1:]) == 1 and option in err[-1] and named in err[-1]
+              and not (fresh / "runs").exists(), f"run_demo.py {option} {value}",
+              f"refused in one line naming {option} and {named}, no runs folder made",
+              f"exit {p.returncode}, {err[-1:]}, runs folder {'made' if (fresh / 'runs').exists() else 'not made'}")
+    (fresh / "junk.tar.xz").write_text("not a pack\n")
+    for src, named in ((fresh / "missing.tar.xz", "no pack"), (fresh / "junk.tar.xz", "is not a pack")):
+        p = subprocess.run([sys.executable, str(POST / "case_pack.py"), "unpack", str(src), str(fresh / "case")],
+                           capture_output=True, text=True)
+        err = p.stderr.strip().splitlines()
+        check(p.returncode != 0 and len(err) == 1 and named in err[0] and not (fresh / "case").exists(),
+              f"case_pack.py unpack {src.name}", f"refused in one line ('{named}'), no case folder made",
+              f"exit {p.returncode}, {err}, case folder {'made' if (fresh / 'case').exists() else 'not made'}")
 
 
 if __name__ == "__main__":
