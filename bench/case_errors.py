@@ -54,6 +54,8 @@ def main(argv=None):
         if a.milestone not in dict(error_vs_time.tunnel_results.milestones(d)):
             have = ", ".join(f"{m:g}" for m, _ in error_vs_time.tunnel_results.milestones(d)) or "none"
             sys.exit(f"case_errors.py: case '{d}' has no field at --milestone {a.milestone:g} m (it has: {have})")
+    # each case's cost first: a log it cannot be read from stops the tool before the curves are read
+    hours = {d: hours_per_metre(d) for d in [a.reference, *a.floor, *a.cases]}
     ref = error_vs_time.tunnel_curves(a.reference, a.milestone)
     floors = [error_vs_time.curve_errors(error_vs_time.tunnel_curves(d, a.milestone), ref) for d in a.floor]
     floor = {k: max(f[k] for f in floors) for k in floors[0]}
@@ -65,8 +67,8 @@ def main(argv=None):
                                for d in a.cases])):
         for d, e in zip(dirs, errs):
             within = all(e[k] <= a.factor * floor[k] for k in keys) if kind == "case" else None
-            rows.append((kind, d, hours_per_metre(d), e, within))
-    ref_h = hours_per_metre(a.reference)
+            rows.append((kind, d, hours[d], e, within))
+    ref_h = hours[a.reference]
     csv_rows = [("reference", str(a.reference), f"{ref_h:.3f}", *([""] * len(keys)), "")]
     for kind, d, h, e, within in rows:
         csv_rows.append((kind, str(d), f"{h:.3f}", *(f"{e[k]:.4g}" for k in keys),
