@@ -49,21 +49,20 @@ def main(argv=None):
     ap.add_argument("--out", type=pathlib.Path, required=True, help="OUT.csv and OUT.md are written")
     a = ap.parse_args(argv)
     for d in [a.reference, *a.floor, *a.cases]:
-        if not (d / "history.csv").is_file() or not (d / "scene.csv").is_file():
-            sys.exit(f"case_errors.py: '{d}' is not a tunnel case's folder (no history.csv / scene.csv)")
+        epb_post.require_case(d)
         if a.milestone not in dict(error_vs_time.tunnel_results.milestones(d)):
             have = ", ".join(f"{m:g}" for m, _ in error_vs_time.tunnel_results.milestones(d)) or "none"
             sys.exit(f"case_errors.py: case '{d}' has no field at --milestone {a.milestone:g} m (it has: {have})")
     # each case's cost first: a log it cannot be read from stops the tool before the curves are read
     hours = {d: hours_per_metre(d) for d in [a.reference, *a.floor, *a.cases]}
     ref = error_vs_time.tunnel_curves(a.reference, a.milestone)
-    floors = [error_vs_time.curve_errors(error_vs_time.tunnel_curves(d, a.milestone), ref) for d in a.floor]
+    floors = [error_vs_time.curve_errors(error_vs_time.tunnel_curves(d, a.milestone), ref, d) for d in a.floor]
     floor = {k: max(f[k] for f in floors) for k in floors[0]}
     keys = list(floor)
     rows = []
     for kind, dirs, errs in (("floor", a.floor, floors),
                              ("case", a.cases,
-                              [error_vs_time.curve_errors(error_vs_time.tunnel_curves(d, a.milestone), ref)
+                              [error_vs_time.curve_errors(error_vs_time.tunnel_curves(d, a.milestone), ref, d)
                                for d in a.cases])):
         for d, e in zip(dirs, errs):
             within = all(e[k] <= a.factor * floor[k] for k in keys) if kind == "case" else None

@@ -295,18 +295,19 @@ def curve_floor(realizations, mean):
     return floor
 
 
-def curve_errors(curves, ref):
+def curve_errors(curves, ref, name):
     """RMS (and, for the settlement, largest) difference of each curve from the
     reference's, over the reference's largest |value|, on the reference's x.
     A curve that misses a tenth of the reference's span or more (a run
-    stopped short) would be judged on the part it has: BadInput."""
+    stopped short) would be judged on the part it has: BadInput naming the
+    run (name)."""
     err = {}
     for k, (x, y) in curves.items():
         xr, yr = ref[k]
         inside = (xr >= x.min()) & (xr <= x.max())
         covered = min(x.max(), xr.max()) - max(x.min(), xr.min())
         if inside.sum() < 2 or covered < 0.9 * (xr.max() - xr.min()):
-            raise epb_post.BadInput(f"the {k} curve spans {x.min():.4g} to {x.max():.4g}, the reference's "
+            raise epb_post.BadInput(f"{name}: the {k} curve spans {x.min():.4g} to {x.max():.4g}, the reference's "
                                     f"{xr.min():.4g} to {xr.max():.4g}: compare runs that went as far")
         d = on_grid(xr[inside], (x, y)) - yr[inside]
         scale = float(np.max(np.abs(yr))) or 1.0
@@ -393,7 +394,7 @@ def main(argv=None):
             info["steps"] = int(round(float(np.mean([total_steps(d, a.scene) for d in run_dirs]))))
         if a.lever.startswith("sleep_"):
             info["asleep_share"] = round(float(np.mean([asleep_share(d) for d in run_dirs])), 3)
-        rows.append((value, wall, m, inertial, curve_errors(curves, ref_curves) if curves else {}, info))
+        rows.append((value, wall, m, inertial, curve_errors(curves, ref_curves, f"{a.lever} {value:g}") if curves else {}, info))
         sems.append(sem)
         print(f"{a.scene} {a.lever} {value:g}: wall {wall:.1f} s per run, " +
               "".join(f"{k} {x:g}, " for k, x in info.items()) +

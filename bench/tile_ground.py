@@ -15,10 +15,7 @@ import epb_post  # noqa: E402
 
 def read_atoms(path):
     """(type, diameter, x, z) of every disc of a ground's data file."""
-    try:
-        return [a[1:] for a in epb_post.read_data_atoms(path)]
-    except ValueError as e:
-        sys.exit(f"tile_ground.py: {e}")
+    return [a[1:] for a in epb_post.read_data_atoms(path)]
 
 
 def main(argv=None):

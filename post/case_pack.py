@@ -25,6 +25,7 @@ milestone (milestones.txt), as a straight run to that milestone writes them.
 """
 import argparse
 import io
+import lzma
 import os
 import pathlib
 import sys
@@ -104,12 +105,13 @@ def unpack(src, case):
                  "move it away first")
     try:
         tar = tarfile.open(src, "r:xz")
+        members = tar.getmembers()
     except FileNotFoundError:
         sys.exit(f"case_pack: no pack '{src}'")
-    except (tarfile.ReadError, EOFError, OSError) as e:
-        sys.exit(f"case_pack: '{src}' is not a pack (an xz tar of post/case_pack.py pack): {e}")
+    except (tarfile.ReadError, EOFError, OSError, lzma.LZMAError) as e:
+        sys.exit(f"case_pack: '{src}' is not a pack, or one cut short (an xz tar of post/case_pack.py pack): {e}")
     with tar:
-        for m in tar.getmembers():
+        for m in members:
             if m.name.startswith(("/", "..")) or ".." in pathlib.PurePath(m.name).parts:
                 sys.exit(f"case_pack: '{src}' holds '{m.name}', outside its case folder: refused")
             if not (m.isfile() or m.isdir()):

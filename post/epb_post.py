@@ -5,6 +5,7 @@ areas pi r^2, the 2D model's measure.  Readers take LIGGGHTS text dumps
 (`dump custom ... id type x y z radius ...`) and the CSV files the decks write.
 """
 import csv
+import io
 import lzma
 import os
 import pathlib
@@ -116,6 +117,16 @@ def executable(path):
     return str(pathlib.Path(found).resolve())
 
 
+def require_case(folder):
+    """Stops (BadInput) unless folder is a tunnel case's: its scene.csv and
+    history.csv (a case not started, or stopped before its first output,
+    has neither)."""
+    lacking = [n for n in ("history.csv", "scene.csv") if not (pathlib.Path(folder) / n).is_file()]
+    if lacking:
+        raise BadInput(f"{folder} has no {' or '.join(lacking)} (not a tunnel case's folder, or one not started "
+                       "or stopped before its first output)")
+
+
 def milestone_dumps(run):
     """[(face position [prototype m], its text as in the file names)] of
     every field_<m>.dump of a case, by position (another field_*.dump, a
@@ -167,18 +178,33 @@ def read_dump_series(path):
 
 
 def read_text(path):
-    """A file's text; a missing one is BadInput naming it."""
+    """A file's text.  A missing or unreadable one, or one whose last line
+    has no end (cut short while it was written: the decks and tools end
+    every line), is BadInput naming it."""
     try:
-        return pathlib.Path(path).read_text()
+        text = pathlib.Path(path).read_text()
     except FileNotFoundError:
         raise BadInput(f"{path}: no such file") from None
+    except (IsADirectoryError, PermissionError) as e:
+        raise BadInput(f"{path}: cannot be read ({e.strerror})") from None
+    if text and not text.endswith("\n"):
+        raise BadInput(f"{path}: its last line has no end (cut short while it was written?)")
+    return text
+
+
+def header_counts(lines, *at, path):
+    """The integers of a dump's header lines at (the step, the count of
+    atoms or entries); a header cut short is BadInput naming path."""
+    try:
+        return [int(lines[i]) for i in at]
+    except (IndexError, ValueError):
+        raise BadInput(f"{path}: a snapshot's header is cut short (a run stopped while it dumped)") from None
 
 
 def read_snapshot(lines, start, path):
     """The snapshot whose 'ITEM: TIMESTEP' is lines[start]; one cut short
     (a run stopped while it dumped) is BadInput naming path."""
-    step = int(lines[start + 1])
-    n = int(lines[start + 3])
+    step, n = header_counts(lines, start + 1, start + 3, path=path)
     head = next((i for i in range(start, len(lines)) if lines[i].startswith("ITEM: ATOMS")), None)
     cols = lines[head].split()[2:] if head is not None else []
     rows = [l.split() for l in lines[head + 1:head + 1 + n]] if head is not None else []
@@ -206,7 +232,7 @@ def read_contacts(path):
     head = next((i for i, l in enumerate(lines) if l.startswith("ITEM: ENTRIES")), None)
     if not lines or not lines[0].startswith("ITEM: TIMESTEP") or head is None:
         raise BadInput(f"{path}: not a LIGGGHTS local dump (no 'ITEM: TIMESTEP' and 'ITEM: ENTRIES')")
-    n = int(lines[3])
+    n, = header_counts(lines, 3, path=path)
     ncol = len(lines[head].split()) - 2
     names = CONTACT_COLUMNS if ncol == 8 else tuple(c for c in CONTACT_COLUMNS if not c.startswith("id"))
     if ncol != len(names):
@@ -339,12 +365,16 @@ def run_rate(text):
 
 def read_rows(path):
     """A CSV with a header as a list of {column: text} rows (the reports'
-    tables, read as written); a missing file is BadInput naming it."""
-    try:
-        with pathlib.Path(path).open(newline="") as f:
-            return list(csv.DictReader(f))
-    except FileNotFoundError:
-        raise BadInput(f"{path}: no such file") from None
+    tables, read as written; a header alone is no rows).  A missing or
+    empty file, or a row of other length than the header, is BadInput
+    naming it."""
+    text = read_text(path)
+    if not text.strip():
+        raise BadInput(f"{path}: empty (no header)")
+    rows = list(csv.DictReader(io.StringIO(text, newline="")))
+    if any(None in r or None in r.values() for r in rows):
+        raise BadInput(f"{path}: a row of other length than its header (cut short while written?)")
+    return rows
 
 
 def read_csv(path):

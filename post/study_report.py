@@ -81,13 +81,9 @@ def cases(study):
     out = {}
     for d in sorted(study.glob("tunnel_mu*")):
         mu = epb_post.friction_of(d)
-        if not (mu and d.is_dir()):
-            continue
-        lacking = [n for n in ("history.csv", "scene.csv") if not (d / n).exists()]
-        if lacking:
-            sys.exit(f"study_report.py: {d} has no {' or '.join(lacking)} (not started, or stopped before its "
-                     "first output): run it on, or move it out of the study")
-        out[float(mu)] = d.resolve()
+        if mu and d.is_dir():
+            epb_post.require_case(d)
+            out[float(mu)] = d.resolve()
     return dict(sorted(out.items(), reverse=True))
 
 
@@ -651,6 +647,9 @@ def main(argv=None):
     by_ms = {}
     for f, r in runs.items():
         by_ms[f] = {m: Case(r, m) for m, _ in tunnel_results.milestones(r)}
+    for c in at.values():  # read (and cached) before anything is written: a dump cut short stops the report first
+        if c.ok():
+            c.contacts()
     out = (a.out or a.study / "report").resolve()
     out.mkdir(parents=True, exist_ok=True)
     plt = epb_post.pyplot()

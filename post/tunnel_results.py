@@ -24,6 +24,7 @@ x / D is the distance from the face over the tunnel diameter, negative behind
 the face (over the machine and the lined tunnel), positive ahead of it.
 """
 import argparse
+import functools
 import pathlib
 import sys
 
@@ -118,18 +119,24 @@ def main(argv=None, read_field=epb_post.read_dump, read_contacts=epb_post.read_c
         ap.error(f"--labels gives {len(a.labels)} labels for {len(a.runs)} runs")
     runs = [r.resolve() for r in a.runs]
     labels = a.labels or [None] * len(runs)
-    tags = [label_of(r, g) for r, g in zip(runs, labels)]
+    tags = [label_of(r, g).replace("=", "") for r, g in zip(runs, labels)]
     if len(set(tags)) < len(tags):
         ap.error(f"the runs' labels repeat ({' '.join(tags)}): their files would overwrite each other; "
                  "give --labels")
     for run in runs:
-        lacking = [n for n in ("scene.csv", "history.csv") if not (run / n).exists()]
-        if lacking:
-            sys.exit(f"tunnel_results.py: {run} has no {' or '.join(lacking)}: not a tunnel case's folder")
+        epb_post.require_case(run)
     check_milestone(runs, a.milestone)
-    # read before anything is written: a file that cannot be used stops the tool first
+    # every file read before anything is written (and kept): one that cannot
+    # be used stops the tool first
+    read_field, read_contacts = functools.lru_cache(maxsize=None)(read_field), \
+        functools.lru_cache(maxsize=None)(read_contacts)
     scenes = [epb_post.read_scene(r) for r in runs]
     histories = [epb_post.read_csv(r / "history.csv") for r in runs]
+    for run in runs:
+        for _, f in milestones(run):
+            read_field(f)
+            if contacts_of(f).exists():
+                read_contacts(contacts_of(f))
     plt = epb_post.pyplot()
     a.out.mkdir(parents=True, exist_ok=True)
     fig_all, ax_all = plt.subplots(figsize=(7, 4))

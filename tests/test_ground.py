@@ -159,7 +159,7 @@ def ground_log(logs, out_prefix, expect_ok=True):
     if expect_ok:
         check(p.returncode == 0, f"ground_log.py on {len(logs)} log(s): exit status", 0,
               p.returncode if p.returncode == 0 else f"{p.returncode}: {p.stderr.strip()[-300:]}")
-    rows = epb_post.read_rows(out_prefix.with_suffix(".csv")) if p.returncode == 0 else []
+    rows = epb_post.read_rows(epb_post.out_file(out_prefix, ".csv")) if p.returncode == 0 else []
     return p.returncode, p.stdout + p.stderr, rows
 
 

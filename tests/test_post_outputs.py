@@ -283,7 +283,7 @@ def results_mode():
     p = subprocess.run([sys.executable, str(POST / "ground_profile.py"), str(GROUND / "ground.dump"), "--out",
                         str(prof)], capture_output=True, text=True)
     check(p.returncode == 0, "ground_profile.py on the fixture's ground", "exit 0", f"{p.returncode} {p.stderr[-200:]}")
-    g = epb_post.read_csv(prof.with_suffix(".csv"))
+    g = epb_post.read_csv(epb_post.out_file(prof, ".csv"))
     top = float(g["z_top_proto_m"].max())
     surface = sc["surface_z"] / sc["lambda"]
     check(0.5 * surface < top < surface, "highest band top of ground_profile.csv [prototype m]",

@@ -321,13 +321,19 @@ def refusals_before_running():
                                  ("--milestones", "1.4,0.9", "increasing"), ("--cases", "0.5,0.50", "twice")):
         p = subprocess.run([sys.executable, str(POST / "run_demo.py"), "--exe", EXE, "--scene", "tiny",
                             "--runs", str(fresh / "runs"), option, value], capture_output=True, text=True)
-        err = p.stderr.strip().splitlines()
-        check(p.returncode != 0 and len(err[-1:]) == 1 and option in err[-1] and named in err[-1]
-              and not (fresh / "runs").exists(), f"run_demo.py {option} {value}",
-              f"refused in one line naming {option} and {named}, no runs folder made",
-              f"exit {p.returncode}, {err[-1:]}, runs folder {'made' if (fresh / 'runs').exists() else 'not made'}")
+        # argparse's refusal: its usage, then one error line
+        last = p.stderr.strip().splitlines()[-1:] or [""]
+        check(p.returncode != 0 and last[0].startswith("run_demo.py: error: ") and option in last[0]
+              and named in last[0] and not (fresh / "runs").exists(), f"run_demo.py {option} {value}",
+              f"refused by an error line naming {option} and {named}, no runs folder made",
+              f"exit {p.returncode}, {last}, runs folder {'made' if (fresh / 'runs').exists() else 'not made'}")
     (fresh / "junk.tar.xz").write_text("not a pack\n")
-    for src, named in ((fresh / "missing.tar.xz", "no pack"), (fresh / "junk.tar.xz", "is not a pack")):
+    (fresh / "payload").write_bytes(random.Random(1).randbytes(200000))
+    with tarfile.open(fresh / "whole.tar.xz", "w:xz") as tar:
+        tar.add(fresh / "payload", arcname="payload")
+    (fresh / "cut.tar.xz").write_bytes((fresh / "whole.tar.xz").read_bytes()[:100000])
+    for src, named in ((fresh / "missing.tar.xz", "no pack"), (fresh / "junk.tar.xz", "is not a pack"),
+                       (fresh / "cut.tar.xz", "cut short")):
         p = subprocess.run([sys.executable, str(POST / "case_pack.py"), "unpack", str(src), str(fresh / "case")],
                            capture_output=True, text=True)
         err = p.stderr.strip().splitlines()
