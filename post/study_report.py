@@ -695,12 +695,14 @@ def main(argv=None):
     md += ["Readings: the fields at advance " + f"{a.milestone:g} m; the advance series (S4-S6) at "
            + ", ".join(f"{x:g}" for x in advances) + f" m; A and B once converged, with the face at {a.converged:g} m; "
            "C up to the cutterhead's arrival.  Each rule is printed with the paper's sentence it reads.", ""]
-    md += ["| friction | advance [m] | excavation ratio | volume loss [%] | largest settlement [mm] |",
+    md += ["| friction | advance [m] | excavation ratio | volume loss [%] | largest settlement in S1's window [mm] |",
            "|---|---|---|---|---|"]
     md += [f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]} |" for r in case_rows]
     md += ["", "Excavation ratio: the solid area removed over the solid area of the undisturbed ground the face "
            "swept, (1 - n) D x advance.  Volume loss: the surface settlement trough (settlement integrated "
-           "along x, heave negative) over D x advance.", ""]
+           "along x, heave negative) over D x advance.  Largest settlement: over S1's window, from "
+           f"{LAUNCH_D:g} D past the launch (the launch disturbs the ground nearer it: that is not tunnelling) to "
+           "3 D ahead of the face; the settlement figures show the whole surface.", ""]
     if a.wall_times:
         md += [f"Wall times: {a.wall_times}", ""]
     md += ["| id | conclusion | the paper's sentence | quantity | " + " | ".join(f"mu {f:g}" for f in FRICTIONS)
