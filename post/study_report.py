@@ -183,9 +183,6 @@ def pure_rotation_rate(p, c):
         return np.where(count > 0, rate / np.maximum(count, 1), np.nan)
 
 
-LAUNCH_D = 2.0  # diameters past the launch where the settlement window starts
-
-
 class Case:
     """What the report needs of one run at one milestone, prototype units."""
 
@@ -203,11 +200,9 @@ class Case:
         return self.p is not None
 
     def _window(self):
-        """x/d from two diameters past where the machine started (the
-        launch, the machine placed in the ground, and the container's left
-        wall disturb the ground there: that is not tunnelling) to 3 D ahead."""
-        lo = (self.sc["embed"] + LAUNCH_D * self.D - self.face) / self.D
-        return (self.xd >= lo) & (self.xd <= 3.0)
+        """x/d from where tunnelling's settlement starts (two diameters past
+        the launch: tunnel_results.tunnelling_from) to 3 D ahead."""
+        return (self.xd >= tunnel_results.tunnelling_from(self.sc, self.face)) & (self.xd <= 3.0)
 
     def s_max(self):
         """Largest surface settlement within the window [mm]."""
@@ -393,7 +388,7 @@ def conclusions(at, by_ms, advances=(0.9, 1.4, 1.9), converged=3.4):
             return False
         return True
 
-    window = f"window from {LAUNCH_D:g} D past the launch (the launch disturbance is not tunnelling) to 3 D ahead"
+    window = f"window from {tunnel_results.LAUNCH_D:g} D past the launch (the launch disturbance is not tunnelling) to 3 D ahead"
     t, q = "More conditioning, more surface settlement", "largest surface settlement [mm]"
     if len(fr) >= 2:
         v = {f: at[f].s_max() for f in fr}
@@ -701,7 +696,7 @@ def main(argv=None):
     md += ["", "Excavation ratio: the solid area removed over the solid area of the undisturbed ground the face "
            "swept, (1 - n) D x advance.  Volume loss: the surface settlement trough (settlement integrated "
            "along x, heave negative) over D x advance.  Largest settlement: over S1's window, from "
-           f"{LAUNCH_D:g} D past the launch (the launch disturbs the ground nearer it: that is not tunnelling) to "
+           f"{tunnel_results.LAUNCH_D:g} D past the launch (the launch disturbs the ground nearer it: that is not tunnelling) to "
            "3 D ahead of the face; the settlement figures show the whole surface.", ""]
     if a.wall_times:
         md += [f"Wall times: {a.wall_times}", ""]

@@ -54,6 +54,26 @@ def face_of(sc, milestone):
     return milestone * sc["lambda"]
 
 
+LAUNCH_D = 2.0  # diameters past the launch that the launch disturbs: the settlement there is not tunnelling
+
+
+def tunnelling_from(sc, face):
+    """x/D (from the face) where the settlement of tunnelling starts:
+    LAUNCH_D past where the machine started (the machine placed in the
+    ground and the container's left wall disturb the ground nearer it)."""
+    return (sc["embed"] + LAUNCH_D * sc["diameter"] - face) / sc["diameter"]
+
+
+def shade_launch(ax, starts):
+    """Grey the surface nearer the launch than tunnelling_from, where the
+    settlement is the launch's."""
+    lo, hi = ax.get_xlim()
+    for i, x in enumerate(sorted(starts)):
+        ax.axvspan(lo, x, color="0.9", zorder=0, lw=0,
+                   label=f"within {LAUNCH_D:g} D of the launch" if i == 0 else None)
+    ax.set_xlim(lo, hi)
+
+
 def surface_settlement(p, sc, face, bins_per_d=4):
     """Settlement (positive down, prototype mm) of the ground surface against
     x/D, from the particles that formed the surface: in each x-bin the
@@ -145,6 +165,7 @@ def main(argv=None, read_field=epb_post.read_dump, read_contacts=epb_post.read_c
     fig_h, axes_h = plt.subplots(1, 2, figsize=(9.5, 3.8))
     point_rows = []
     obs_x = []
+    starts = set()
     for run, given, sc, h in zip(runs, labels, scenes, histories):
         lab, legend = label_of(run, given), legend_of(run, given)
         tag = lab.replace("=", "")
@@ -157,6 +178,7 @@ def main(argv=None, read_field=epb_post.read_dump, read_contacts=epb_post.read_c
             rows += [(ms, f"{x:.4f}", f"{v:.4f}") for x, v in zip(xd, s)]
             if abs(ms - a.milestone) < 1e-9:
                 ax_all.plot(xd, s, label=legend)
+                starts.add(round(tunnelling_from(sc, face_of(sc, ms)), 9))
                 all_rows += [(lab, f"{x:.4f}", f"{v:.4f}") for x, v in zip(xd, s)]
                 fields(p, sc, ms, a.out / f"field_{tag}.png", legend, plt, run)
                 if contacts_of(f).exists():
@@ -179,6 +201,7 @@ def main(argv=None, read_field=epb_post.read_dump, read_contacts=epb_post.read_c
             axx.plot(face, np.where(kept, h[key] * conv, np.nan), label=legend)
         point_rows += [(lab, f"{f_:.5f}", *(f"{h[k][i] * conv:.5f}" for k in ("ax", "az", "bx", "bz", "cx", "cz")))
                        for i, f_ in enumerate(face)]
+    shade_launch(ax_all, starts)
     settlement_axes(ax_all, f"Surface settlement with the face at {a.milestone:g} m (prototype)", "case")
     fig_all.tight_layout()
     fig_all.savefig(a.out / "settlement_all.png", dpi=120)
