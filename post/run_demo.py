@@ -13,6 +13,9 @@ progress (face position, percent, ETA) from fix tunnel_advance.
   run_demo.py --exe build/liggghts-epb --runs runs/frictionless --tunnel-var machine_friction_factor=0
   run_demo.py --exe build/liggghts-epb --scene medium --seed 2 ...   (a second realization: runs/medium_seed2)
 
+The report covers the cases named by --cases alone (study_report.py
+--cases), so a runs folder where other cases are under way can be reported.
+
 --tunnel-var NAME=VALUE (repeatable) passes a variable to every tunnel case
 (decks/tunnel/in.tunnel and decks/common/material.in list them); the report
 names the variables it was run with (read from each case's tunnel_vars.txt).  Each case keeps them in its
@@ -252,8 +255,10 @@ def main(argv=None):
         walls = ", ".join(f"mu {mu}: {(r / 'wall_time.txt').read_text().strip()} s" for mu, r in
                           zip(a.cases.split(","), runs) if (r / "wall_time.txt").exists())
         mid = min(a.milestones, key=lambda m: abs(m - 1.4))
+        # the cases named here alone: other cases of the runs folder may be under way
         subprocess.run([PY, str(ROOT / "post/study_report.py"), str(run_dir), "--out", str(run_dir / "report"),
-                        "--milestone", f"{mid:g}", "--title", f"EPB soil-conditioning study, scene {a.scene}, seed {a.seed}",
+                        "--milestone", f"{mid:g}", "--cases", ",".join(f"{mu:g}" for mu in cases),
+                        "--title", f"EPB soil-conditioning study, scene {a.scene}, seed {a.seed}",
                         "--wall-times", f"tunnel cases on {a.np} ranks, {a.side_by_side} at once: {walls}"],
                        check=True)
     print(f"epb demo: finished in {time.time() - t0:.0f} s; plots in {run_dir / 'plots'}:")

@@ -8,7 +8,7 @@ post/resolution_report.py gathers across realizations and scenes) and the figure
 rotation rate, doc/rotation_rate.md, and the excavation ratio and volume loss).
 
   study_report.py STUDY_DIR [--out DIR] [--milestone 1.4] [--advances 0.9,1.4,1.9]
-                  [--converged 3.4] [--title TEXT]
+                  [--converged 3.4] [--cases 0.5,0] [--title TEXT]
 
 Each rule reads the paper's sentence at the paper's instant (printed beside
 it in the report): the fields at --milestone (Figs. 4a, 7, 9, 10), the
@@ -19,6 +19,8 @@ defaults are the paper's; a shorter study names its own instants.
 
 STUDY_DIR holds one folder per case, tunnel_mu<friction> (decks/tunnel);
 optionally ground/ (decks/ground) and calibration/shear_mu*, slump_mu*.
+--cases names the frictions reported (post/run_demo.py passes its own), so
+a folder where other cases are under way reports the named ones alone.
 Nothing is tuned per conclusion: a conclusion that does not hold is
 reported with its numbers.  A row that cannot be measured from the runs
 present (a milestone or case missing) says so.
@@ -74,17 +76,26 @@ read_field = functools.lru_cache(maxsize=None)(epb_post.read_dump)
 read_contacts = functools.lru_cache(maxsize=None)(epb_post.read_contacts)
 
 
-def cases(study):
-    """{friction: run dir} of the study's tunnel_mu<f> folders.  A folder
-    without its history.csv or scene.csv (a case not started, or stopped
-    before its first output) would drop out of the report unseen: refused."""
-    out = {}
+def cases(study, wanted=None):
+    """{friction: run dir} of the study's tunnel_mu<f> folders, or of those
+    of the frictions wanted (--cases: the others, a case still running
+    among them, are left out).  A folder reported without its history.csv
+    or scene.csv (a case not started, or stopped before its first output)
+    would drop out of the report unseen: refused."""
+    found = {}
     for d in sorted(study.glob("tunnel_mu*")):
         mu = epb_post.friction_of(d)
         if mu and d.is_dir():
-            epb_post.require_case(d)
-            out[float(mu)] = d.resolve()
-    return dict(sorted(out.items(), reverse=True))
+            found[float(mu)] = d
+    if wanted is not None:
+        missing = [f"{f:g}" for f in wanted if f not in found]
+        if missing:
+            sys.exit(f"study_report.py: --cases {','.join(f'{f:g}' for f in wanted)}: no tunnel_mu{missing[0]} in "
+                     f"{study} (it has: {', '.join(f'{f:g}' for f in sorted(found, reverse=True)) or 'none'})")
+        found = {f: found[f] for f in wanted}
+    for d in found.values():
+        epb_post.require_case(d)
+    return {f: found[f].resolve() for f in sorted(found, reverse=True)}
 
 
 def recorded_variables(runs):
@@ -611,6 +622,14 @@ def excavation_plot(by_ms, out, plt):
     plt.close(fig)
 
 
+def number_list(flag, text):
+    """A comma-separated option's numbers; another text is refused in one line."""
+    try:
+        return tuple(float(x) for x in text.split(","))
+    except ValueError:
+        sys.exit(f"study_report.py: {flag} {text!r} is not a comma-separated list of numbers")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("study", type=pathlib.Path)
@@ -622,14 +641,14 @@ def main(argv=None):
                     help="prototype face position at which the A and B histories are read as converged (V1, V2, H1)")
     ap.add_argument("--title", default="")
     ap.add_argument("--wall-times", default="", help="text for the report's wall-time line")
+    ap.add_argument("--cases", default=None,
+                    help="frictions of the cases to report, comma-separated (default: every tunnel_mu folder)")
     a = ap.parse_args(argv)
-    try:
-        advances = tuple(float(x) for x in a.advances.split(","))
-    except ValueError:
-        sys.exit(f"study_report.py: --advances {a.advances!r} is not a comma-separated list of numbers")
+    advances = number_list("--advances", a.advances)
+    wanted = None if a.cases is None else number_list("--cases", a.cases)
     if not a.study.is_dir():
         sys.exit(f"study_report.py: study folder {a.study} does not exist")
-    runs = cases(a.study)
+    runs = cases(a.study, wanted)
     if not runs:
         sys.exit(f"study_report.py: no tunnel_mu<friction> runs in {a.study}")
     variables = recorded_variables(runs)

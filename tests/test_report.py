@@ -112,7 +112,8 @@ def bad_inputs(study):
     """Inputs that would make the report silently wrong: a case folder with
     no history (it would drop out unseen), a milestone no case reached, a
     history with no row, a field dump cut short.  Each is refused in one
-    line naming what is wrong, before the report folder is made."""
+    line naming what is wrong, before the report folder is made; so is
+    --cases naming a case the study has not run."""
     spoilt = [("a case without history.csv", lambda s: (s / "tunnel_mu0.1" / "history.csv").unlink(), [],
                "tunnel_mu0.1 has no history.csv"),
               ("--milestone 0.55, which no case reached", lambda s: None, ["--milestone", "0.55"],
@@ -123,7 +124,8 @@ def bad_inputs(study):
                "history.csv: no row"),
               ("a field dump cut short",
                lambda s: (s / "tunnel_mu0.3" / "field_0.5.dump").write_text(
-                   (s / "tunnel_mu0.3" / "field_0.5.dump").read_text()[:5000]), [], "field_0.5.dump")]
+                   (s / "tunnel_mu0.3" / "field_0.5.dump").read_text()[:5000]), [], "field_0.5.dump"),
+              ("--cases naming a case not run", lambda s: None, ["--cases", "0.5,0.7"], "no tunnel_mu0.7")]
     for what, spoil, extra, named in spoilt:
         copy = workdir("study_spoilt")
         for case in study.glob("tunnel_mu*"):
@@ -252,6 +254,14 @@ def fewer_cases(reps, out):
     check(p.returncode == 0, "study_report.py on cases 0.5 and 0: exit status", 0, f"{p.returncode} {p.stderr[-300:]}")
     study = epb_post.read_rows(two / "report" / "study.csv")
     check(study[0]["cases"] == "0.5 0", "the two-case report's cases", "0.5 0", study[0]["cases"])
+    # the same two cases named by --cases in the four-case folder: the same report
+    named = out / "two_named"
+    p = subprocess.run([sys.executable, str(POST / "study_report.py"), str(reps[1].parent), *READINGS,
+                        "--cases", "0.5,0", "--out", str(named)], capture_output=True, text=True)
+    tables = ("study.csv", "cases.csv", "conclusions.csv", "conclusion_values.csv")
+    differ = [t for t in tables if p.returncode or (named / t).read_bytes() != (two / "report" / t).read_bytes()]
+    check(not differ, "--cases 0.5,0 in the four-case folder against a folder of those two cases",
+          "the same tables, byte for byte", f"exit {p.returncode}, differ: {differ} {p.stderr[-200:]}")
     study[0].update(scene="tiny_two")
     epb_post.write_csv(two / "report" / "study.csv", list(study[0]), [list(study[0].values())])
     p = subprocess.run([sys.executable, str(POST / "resolution_report.py"), str(reps[0]), str(two),
