@@ -31,7 +31,8 @@ if(NOT gen_rc EQUAL 0)
   message(FATAL_ERROR "epb-dem: generating LIGGGHTS style headers failed")
 endif()
 
-file(GLOB EPB_FIX_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/fixes/fix_*.cpp ${CMAKE_SOURCE_DIR}/fixes/pair_*.cpp)
+file(GLOB EPB_FIX_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/fixes/fix_*.cpp ${CMAKE_SOURCE_DIR}/fixes/pair_*.cpp
+     ${CMAKE_SOURCE_DIR}/fixes/excavation_*.cpp)
 # The disc kernels equal the stock contact model to the last bit only if the
 # compiler keeps each product rounded (no fused multiply-add); -fno-math-errno
 # changes no result (it only drops the errno branch around each square root).

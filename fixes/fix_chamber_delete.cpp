@@ -1,23 +1,12 @@
 // fix chamber_delete: the screw conveyor of the EPB machine.
 //
-// Balance mode (the decks' default): the paper keeps the earth pressure
-// balance by deleting soil at the rate the face imports it.  What the face
-// imports is measured, not prescribed: the chamber's particle area is held
-// at the fill it had when the drive started, and each removal deletes what
-// exceeds it.  How much of the swept soil enters the chamber, and how much
-// the face pushes into the ground, is then the soil's answer; a prescribed
-// rate decides it instead (it is the ground outside the zone that takes up
-// any difference between the rate and what the face cuts).
-// Rate mode: the paper's 0.03 m2/s read as a gross rate, speed x diameter,
-// the area the face sweeps; with the voids in it that is 1 + e times the
-// solid the face cuts.  Solid mode: the same times (1 - n), n the planar
-// porosity of the undisturbed ground at the tunnel.  Both targets are tied
-// to the distance the machine has travelled, so a stalled machine removes
-// nothing and the removed area stays within one particle of the target.
-// Pressure mode: the removal rate is the nominal rate scaled by
-// 1 + gain * (p - p_target) / p_target (clamped to [0, 10]), where p is the
-// normal force on the bulkhead mesh per unit area: more is removed when the
-// chamber is over-pressured, less when under, as an EPB operator does.
+// How much soil goes is the excavation law's answer (excavation_law.h, one
+// file a law): epb (the decks' default) holds the chamber at the ground's own
+// earth pressure by a PI servo on the bulkhead pressure; balance holds the
+// chamber's particle area at its fill at launch; rate and solid remove a
+// prescribed gross or solid area per metre of advance; pressure is a
+// proportional servo on the bulkhead pressure.  This fix measures the
+// chamber, asks the law, chooses, deletes and counts.
 //
 // Which particles go: the lowest first (the screw conveyor's intake is at the
 // invert of the chamber, against the bulkhead), then the nearest the
@@ -30,6 +19,9 @@
 // positions are those of the choice), so no neighbour list or ghost refers to
 // a removed particle.  A check that removes nothing costs no neighbour build:
 // at the small scene one disc is due every few thousand steps.
+//
+// The bulkhead's and the cutterhead's forces are read through the machine's
+// owner, fix tunnel_advance, whatever the machine's walls are.
 
 #include "fix_chamber_delete.h"
 
@@ -46,7 +38,6 @@
 #include "epb_timer.h"
 #include "error.h"
 #include "fix_tunnel_advance.h"
-#include "fix_wall_disc2d.h"
 #include "modify.h"
 #include "update.h"
 
@@ -60,9 +51,9 @@ struct FixChamberDelete::Candidate {
   int tag;
 };
 
-namespace {
-const double MAX_RATE_FACTOR = 10.0;
+using epb_excavation::ChamberReading;
 
+namespace {
 // Summed in removal order, the same on any rank count.
 template <class C>
 double area_of(const std::vector<C> &chamber) {
@@ -77,16 +68,12 @@ FixChamberDelete::FixChamberDelete(LAMMPS *lmp, int narg, char **arg)
       tunnel_id_(nullptr),
       tunnel_(nullptr),
       pressure_id_(nullptr),
-      pressure_fix_(nullptr),
       every_(100),
       mode_(RATE),
       porosity_(-1.0),
       fill_(NAN),
       chamber_area_(NAN),
       start_travelled_(NAN),
-      area_per_metre_(-1.0),
-      p_target_(-1.0),
-      gain_(1.0),
       thickness_(1.0),
       target_area_(0.0),
       removed_area_(0.0),
@@ -96,13 +83,14 @@ FixChamberDelete::FixChamberDelete(LAMMPS *lmp, int narg, char **arg)
       in_chamber_(0) {
   using namespace epb_args;
   double rate = -1.0;
+  double p_target = -1.0, gain = 1.0, integral_gain = 4.0;
   for (int iarg = 3; iarg < narg; iarg += 2) {
     const char *key = arg[iarg];
     const char *val = value_of(error, this, narg, arg, iarg + 1, key);
     if (strcmp(key, "tunnel") == 0) {
       tunnel_id_ = strdup(val);
     } else if (strcmp(key, "mode") == 0) {
-      static const char *const modes[] = {"rate", "pressure", "balance", "solid", nullptr};
+      static const char *const modes[] = {"rate", "pressure", "balance", "solid", "epb", nullptr};  // as Mode
       mode_ = static_cast<Mode>(choice(error, this, key, val, modes));
     } else if (strcmp(key, "porosity") == 0) {
       porosity_ = number(error, this, key, val, NONNEGATIVE);
@@ -112,9 +100,11 @@ FixChamberDelete::FixChamberDelete(LAMMPS *lmp, int narg, char **arg)
     } else if (strcmp(key, "every") == 0) {
       every_ = integer(error, this, key, val, 1);
     } else if (strcmp(key, "pressure") == 0) {
-      p_target_ = number(error, this, key, val, POSITIVE);
+      p_target = number(error, this, key, val, POSITIVE);
     } else if (strcmp(key, "gain") == 0) {
-      gain_ = number(error, this, key, val, NONNEGATIVE);
+      gain = number(error, this, key, val, NONNEGATIVE);
+    } else if (strcmp(key, "integral") == 0) {
+      integral_gain = number(error, this, key, val, NONNEGATIVE);
     } else if (strcmp(key, "bulkhead") == 0) {
       pressure_id_ = strdup(val);
     } else if (strcmp(key, "thickness") == 0) {
@@ -126,20 +116,34 @@ FixChamberDelete::FixChamberDelete(LAMMPS *lmp, int narg, char **arg)
   if (!tunnel_id_) fail(error, this, "missing required keyword 'tunnel'");
   tunnel_ =
       static_cast<FixTunnelAdvance *>(other_fix(error, modify, this, "tunnel", tunnel_id_, "tunnel_advance"));
-  if (mode_ == PRESSURE && p_target_ < 0.0) fail(error, this, "mode pressure needs keyword 'pressure'");
-  if (mode_ == PRESSURE && !pressure_id_) fail(error, this, "mode pressure needs keyword 'bulkhead'");
-  if (mode_ == SOLID && porosity_ < 0.0)
-    fail(error, this, "mode solid needs keyword 'porosity' (the ground's planar porosity at the tunnel)");
+  const bool servo = mode_ == PRESSURE || mode_ == EPB;
+  if (servo && p_target < 0.0) fail(error, this, std::string("mode ") + mode_name() + " needs keyword 'pressure'");
+  if (servo && !pressure_id_) fail(error, this, std::string("mode ") + mode_name() + " needs keyword 'bulkhead'");
+  if ((mode_ == SOLID || mode_ == EPB) && porosity_ < 0.0)
+    fail(error, this,
+         std::string("mode ") + mode_name() + " needs keyword 'porosity' (the ground's planar porosity at the tunnel)");
   if (pressure_id_) find_bulkhead();
+  epb_excavation::LawSettings settings{};
   // rate [m2/s] at the machine's speed is area_per_metre * speed
   if (rate >= 0.0) {
     if (tunnel_->speed() <= 0.0 && rate > 0.0)
       fail(error, this, "'rate' needs a machine with speed > 0: removal is tied to the advance");
-    area_per_metre_ = tunnel_->speed() > 0.0 ? rate / tunnel_->speed() : 0.0;
+    settings.area_per_metre = tunnel_->speed() > 0.0 ? rate / tunnel_->speed() : 0.0;
   } else {
-    area_per_metre_ = tunnel_->diameter();  // what the face sweeps
+    settings.area_per_metre = tunnel_->diameter();  // what the face sweeps
   }
-  if (mode_ == SOLID) area_per_metre_ *= 1.0 - porosity_;
+  settings.porosity = porosity_;
+  settings.diameter = tunnel_->diameter();
+  settings.p_target = p_target;
+  settings.gain = gain;
+  settings.integral_gain = integral_gain;
+  switch (mode_) {
+    case RATE: law_ = epb_excavation::make_rate_law(settings); break;
+    case SOLID: law_ = epb_excavation::make_solid_law(settings); break;
+    case PRESSURE: law_ = epb_excavation::make_pressure_law(settings); break;
+    case BALANCE: law_ = epb_excavation::make_balance_law(settings); break;
+    case EPB: law_ = epb_excavation::make_epb_law(settings); break;
+  }
 
   restart_global = 1;
   force_reneighbor = 1;
@@ -147,8 +151,9 @@ FixChamberDelete::FixChamberDelete(LAMMPS *lmp, int narg, char **arg)
   scalar_flag = 1;  // particles removed
   vector_flag = 1;
   // removed, area removed, target area, pressure, in chamber, deficit,
-  // chamber area, excavation ratio, fill, own time [s] (last, as every fix's)
-  size_vector = 10;
+  // chamber area, excavation ratio, fill, target pressure, face support,
+  // chamber solid fraction, own time [s] (last, as every fix's)
+  size_vector = 13;
   global_freq = 1;
   extscalar = 0;
   extvector = 0;
@@ -190,6 +195,15 @@ void FixChamberDelete::setup(int /*vflag*/) {
       if (screen) fputs(msg, screen);
       if (logfile) fputs(msg, logfile);
     }
+    if (mode_ == EPB && comm->me == 0) {
+      char msg[240];
+      snprintf(msg, sizeof msg,
+               "fix chamber_delete %s: epb mode holds the chamber at %.9g Pa; nothing is removed until the "
+               "bulkhead first reaches it\n",
+               id, law_->pressure_target());
+      if (screen) fputs(msg, screen);
+      if (logfile) fputs(msg, logfile);
+    }
   }
   next_check_ = (update->ntimestep / every_ + 1) * every_;
   next_reneighbor = -1;
@@ -225,41 +239,63 @@ void FixChamberDelete::end_of_step() {
   if (!std::isfinite(p)) return;
   pressure_sum_ += p;
   pressure_samples_++;
+  const double s = face_support();
+  if (std::isfinite(s)) support_sum_ += s;
 }
 
 double FixChamberDelete::mean_pressure() {
-  if (pressure_samples_ == 0) return chamber_pressure();
+  if (pressure_samples_ == 0) {
+    support_ = face_support();
+    return chamber_pressure();
+  }
   const double mean = pressure_sum_ / pressure_samples_;
+  support_ = support_sum_ / pressure_samples_;
   pressure_sum_ = 0.0;
+  support_sum_ = 0.0;
   pressure_samples_ = 0;
   return mean;
 }
 
 // The bulkhead is a mesh/surface/stress fix, or the part named bulkhead of a
-// fix wall/disc2d machine.
+// fix wall/disc2d machine; either way one of the machine's parts, whose
+// force fix tunnel_advance gives.
 void FixChamberDelete::find_bulkhead() {
-  pressure_fix_ = epb_args::other_fix(error, modify, this, "bulkhead", pressure_id_, "");
-  bulkhead_walls_ = nullptr;
-  if (strcmp(pressure_fix_->style, "wall/disc2d") == 0) {
-    bulkhead_walls_ = static_cast<FixWallDisc2d *>(pressure_fix_);
-    bulkhead_part_ = bulkhead_walls_->part_index("bulkhead");
-    if (bulkhead_part_ < 0)
-      epb_args::fail(
-          error, this,
-          std::string("'bulkhead' fix '") + pressure_id_ + "' (wall/disc2d) has no part named bulkhead");
-  } else if (strcmp(pressure_fix_->style, "mesh/surface/stress") != 0) {
+  Fix *walls = epb_args::other_fix(error, modify, this, "bulkhead", pressure_id_, "");
+  const bool segments = strcmp(walls->style, "wall/disc2d") == 0;
+  if (!segments && strcmp(walls->style, "mesh/surface/stress") != 0)
     epb_args::fail(error, this,
-                   std::string("'bulkhead' fix '") + pressure_id_ + "' is style " + pressure_fix_->style +
+                   std::string("'bulkhead' fix '") + pressure_id_ + "' is style " + walls->style +
                        ", expected mesh/surface/stress or wall/disc2d");
-  }
+  bulkhead_part_ = segments ? "bulkhead" : pressure_id_;
+  if (!tunnel_->has_part(bulkhead_part_))
+    epb_args::fail(error, this,
+                   std::string("'bulkhead' fix '") + pressure_id_ + "' " +
+                       (segments ? "(wall/disc2d) has no part named bulkhead" : "is not a mesh of fix ") +
+                       (segments ? "" : std::string(tunnel_id_)));
+  // the cutterhead's part has the same name in both kinds of machine
+  cutter_part_ = "cutterhead";
+  if (!tunnel_->has_part(cutter_part_)) cutter_part_.clear();
+}
+
+// [Pa] the soil's normal force on a machine part over D x thickness
+double FixChamberDelete::part_pressure(const std::string &part) {
+  if (part.empty()) return NAN;
+  return std::fabs(tunnel_->part_force_x(part)) / (tunnel_->diameter() * thickness_);
 }
 
 double FixChamberDelete::chamber_pressure() {
-  if (!pressure_fix_) return NAN;
-  // mesh/surface/stress: vector 1-3 is the total force on the mesh [N]
-  const double fx =
-      bulkhead_walls_ ? bulkhead_walls_->part_force(bulkhead_part_, 0) : pressure_fix_->compute_vector(0);
-  return std::fabs(fx) / (tunnel_->diameter() * thickness_);
+  if (!pressure_id_) return NAN;
+  return part_pressure(bulkhead_part_);
+}
+
+// [Pa] the machine's push on the soil ahead: the cutterhead's and the
+// bulkhead's x forces from the soil summed (the chamber's soil pushes the
+// two apart, so its part cancels) over D x thickness; NaN without a
+// cutterhead part
+double FixChamberDelete::face_support() {
+  if (!pressure_id_ || cutter_part_.empty()) return NAN;
+  const double fx = tunnel_->part_force_x(cutter_part_) + tunnel_->part_force_x(bulkhead_part_);
+  return -fx / (tunnel_->diameter() * thickness_);
 }
 
 void FixChamberDelete::post_integrate() {
@@ -269,18 +305,13 @@ void FixChamberDelete::post_integrate() {
 
   const double advance = tunnel_->travelled() - last_travelled_;
   last_travelled_ = tunnel_->travelled();
-  double factor = 1.0;
   pressure_ = mean_pressure();
-  if (mode_ == PRESSURE && std::isfinite(pressure_))
-    factor = std::min(std::max(1.0 + gain_ * (pressure_ - p_target_) / p_target_, 0.0), MAX_RATE_FACTOR);
-  if (mode_ != BALANCE) target_area_ += factor * area_per_metre_ * advance;
   check_nothing_lost();
   const std::vector<Candidate> chamber = gather_chamber();
   in_chamber_ = static_cast<int>(chamber.size());
   const double held = area_of(chamber);
-  // balance: what the face brought in since the last removal is what the
-  // chamber holds above its fill (nothing when the chamber runs short)
-  if (mode_ == BALANCE) target_area_ = removed_area_ + std::max(held - fill_, 0.0);
+  const ChamberReading reading{advance, pressure_, held, fill_, removed_area_, target_area_};
+  target_area_ = law_->target_area(reading);
   const double taken = choose(chamber, target_area_ - removed_area_);
   removed_area_ += taken;
   in_chamber_ -= static_cast<int>(pending_.size());
@@ -371,39 +402,54 @@ double FixChamberDelete::choose(const std::vector<Candidate> &chamber, double ar
 // Version 2 adds the pressure servo's state (its running sum, sample count
 // and last mean) and the particle count, so a resumed run takes the same
 // servo decisions as a straight one; version 3 the balance fill, the
-// chamber area and the travel at the drive's start.
+// chamber area and the travel at the drive's start; version 4 the law's own
+// state after them (its count first).  A law without state (rate, solid,
+// pressure, balance) writes version 3, as before the laws had files.
 namespace {
-const double RESTART_VERSION = -3.0;
-const int RESTART_SIZE = 13;
+const double VERSION_3 = -3.0;
+const double VERSION_4 = -4.0;
+const int VERSION_3_SIZE = 13;
 }  // namespace
 
 void FixChamberDelete::write_restart(FILE *fp) {
-  const double list[RESTART_SIZE] = {RESTART_VERSION,
-                                     target_area_,
-                                     removed_area_,
-                                     static_cast<double>(removed_),
-                                     last_travelled_,
-                                     pressure_sum_,
-                                     static_cast<double>(pressure_samples_),
-                                     pressure_,
-                                     static_cast<double>(expected_),
-                                     static_cast<double>(in_chamber_),
-                                     fill_,
-                                     chamber_area_,
-                                     start_travelled_};
+  const std::vector<double> law = law_->state();
+  std::vector<double> list = {law.empty() ? VERSION_3 : VERSION_4,
+                              target_area_,
+                              removed_area_,
+                              static_cast<double>(removed_),
+                              last_travelled_,
+                              pressure_sum_,
+                              static_cast<double>(pressure_samples_),
+                              pressure_,
+                              static_cast<double>(expected_),
+                              static_cast<double>(in_chamber_),
+                              fill_,
+                              chamber_area_,
+                              start_travelled_};
+  if (!law.empty()) {
+    list.push_back(static_cast<double>(law.size()));
+    list.insert(list.end(), law.begin(), law.end());
+  }
   if (comm->me == 0) {
-    int size = sizeof(list);
+    int size = static_cast<int>(list.size() * sizeof(double));
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), RESTART_SIZE, fp);
+    fwrite(list.data(), sizeof(double), list.size(), fp);
   }
 }
 
 void FixChamberDelete::restart(char *buf) {
   const double *list = reinterpret_cast<double *>(buf);
-  if (list[0] != RESTART_VERSION)
+  if (list[0] != VERSION_3 && list[0] != VERSION_4)
     epb_args::fail(error, this,
                    "restart record is of an older version (without the balance fill or the pressure "
                    "servo's state): resume from a restart this version wrote, or start from the ground");
+  const size_t law_size = law_->state().size();
+  const size_t saved = list[0] == VERSION_4 ? static_cast<size_t>(list[VERSION_3_SIZE]) : 0;
+  if (saved != law_size)
+    epb_args::fail(error, this,
+                   "restart record holds " + std::to_string(saved) + " value(s) of an excavation law, mode " +
+                       mode_name() + " keeps " + std::to_string(law_size) +
+                       ": resume with the excavation the case was started with");
   target_area_ = list[1];
   removed_area_ = list[2];
   removed_ = static_cast<bigint>(list[3]);
@@ -416,6 +462,12 @@ void FixChamberDelete::restart(char *buf) {
   fill_ = list[10];
   chamber_area_ = list[11];
   start_travelled_ = list[12];
+  if (saved) law_->set_state(std::vector<double>(list + VERSION_3_SIZE + 1, list + VERSION_3_SIZE + 1 + saved));
+}
+
+const char *FixChamberDelete::mode_name() const {
+  static const char *const names[] = {"rate", "pressure", "balance", "solid", "epb"};
+  return names[mode_];
 }
 
 double FixChamberDelete::compute_scalar() { return static_cast<double>(removed_); }
@@ -427,8 +479,7 @@ double FixChamberDelete::compute_vector(int n) {
     case 1:
       return removed_area_;
     case 2:  // balance: what the face had brought in at the last removal
-      if (mode_ == BALANCE) return target_area_;
-      return target_area_ + area_per_metre_ * (tunnel_->travelled() - last_travelled_);
+      return target_area_ + law_->nominal_area_per_metre() * (tunnel_->travelled() - last_travelled_);
     case 3:  // mean over the last removal interval; -1: no bulkhead mesh given
       return std::isfinite(pressure_) ? pressure_ : -1.0;
     case 4:
@@ -441,6 +492,12 @@ double FixChamberDelete::compute_vector(int n) {
       return excavation_ratio();
     case 8:
       return fill_;
+    case 9:  // -1: the law holds no pressure
+      return std::isfinite(law_->pressure_target()) ? law_->pressure_target() : -1.0;
+    case 10:  // mean over the last removal interval; -1: no bulkhead or cutterhead
+      return std::isfinite(support_) ? support_ : -1.0;
+    case 11:  // the chamber's particle area over its own, D x chamber length
+      return chamber_area_ / (tunnel_->diameter() * (tunnel_->face() - tunnel_->bulkhead()));
     default:
       return epb_timer::slowest_rank(self_seconds_, world);
   }

@@ -1,7 +1,8 @@
 /* fix chamber_delete: excavation, removing particles from the soil chamber
-   of a fix tunnel_advance machine: what the face brings in (balance mode),
-   at a prescribed gross or solid rate (rate, solid modes) or as a servo on
-   the chamber pressure (pressure mode).
+   of a fix tunnel_advance machine as its excavation law answers
+   (excavation_law.h): the chamber held at the ground's earth pressure (epb),
+   at its fill (balance), a prescribed gross or solid rate (rate, solid) or a
+   proportional servo on the chamber pressure (pressure).
    See doc/fix_chamber_delete.md. */
 
 // clang-format off
@@ -15,8 +16,11 @@ FixStyle(chamber_delete,FixChamberDelete)
 #ifndef LMP_FIX_CHAMBER_DELETE_H
 #define LMP_FIX_CHAMBER_DELETE_H
 
+#include <memory>
+#include <string>
 #include <vector>
 
+#include "excavation_law.h"
 #include "fix.h"
 
 namespace LAMMPS_NS {
@@ -41,8 +45,13 @@ class FixChamberDelete : public Fix {
  private:
   double self_seconds_ = 0.0;  // [s] wall time in this fix's callbacks (last vector element)
   double chamber_pressure();
+  double face_support();
+  double part_pressure(const std::string &part);
   double mean_pressure();
+  const char *mode_name() const;
   double pressure_sum_ = 0.0;  // [Pa] bulkhead pressure summed since the last removal
+  double support_sum_ = 0.0;   // [Pa] face support summed over the same samples
+  double support_ = NAN;       // [Pa] face support, mean over the last removal interval
   bigint pressure_samples_ = 0;
   bigint particles_now() const;
   void check_nothing_lost();
@@ -56,20 +65,17 @@ class FixChamberDelete : public Fix {
 
   char *tunnel_id_;
   class FixTunnelAdvance *tunnel_;
-  char *pressure_id_;  // mesh/surface/stress fix of the bulkhead (pressure mode)
-  class Fix *pressure_fix_;
-  class FixWallDisc2d *bulkhead_walls_ = nullptr;  // the machine's walls, when the bulkhead is their part
-  int bulkhead_part_ = -1;
+  char *pressure_id_;          // the fix holding the bulkhead (mesh/surface/stress or wall/disc2d)
+  std::string bulkhead_part_;  // its name among the machine's parts (fix tunnel_advance)
+  std::string cutter_part_;    // the cutterhead's, empty if the machine has none
   void find_bulkhead();
   int every_;  // steps between checks of the chamber
-  enum Mode { RATE, PRESSURE, BALANCE, SOLID } mode_;
+  enum Mode { RATE, PRESSURE, BALANCE, SOLID, EPB } mode_;
+  std::unique_ptr<epb_excavation::ExcavationLaw> law_;
   double porosity_;         // planar porosity of the undisturbed ground at the tunnel (-1: not given)
   double fill_;             // [m2] chamber particle area held in balance mode (NaN: not measured yet)
   double chamber_area_;     // [m2] particle area in the chamber after the last removal
   double start_travelled_;  // [m] machine travel when this fix first ran
-  double area_per_metre_;   // [m2/m] area to remove per metre of advance (rate, solid modes)
-  double p_target_;         // [Pa] chamber pressure to hold (pressure mode)
-  double gain_;             // removal rate change per relative pressure error
   double thickness_;        // [m] slab thickness the pressure is per
   double target_area_;      // [m2] area that should be gone by now
   double removed_area_;     // [m2]

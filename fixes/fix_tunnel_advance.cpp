@@ -155,6 +155,22 @@ FixTunnelAdvance::FixTunnelAdvance(LAMMPS *lmp, int narg, char **arg)
   extvector = 0;
 }
 
+bool FixTunnelAdvance::has_part(const std::string &name) const {
+  if (walls_) return walls_->part_index(name) >= 0;
+  for (char *mid : mesh_ids_)
+    if (name == mid) return true;
+  return false;
+}
+
+double FixTunnelAdvance::part_force_x(const std::string &name) {
+  if (walls_) return walls_->part_force(walls_->part_index(name), 0);
+  for (size_t k = 0; k < mesh_ids_.size(); k++)
+    // mesh/surface/stress: vector 1-3 is the total force on the mesh [N]
+    if (name == mesh_ids_[k] && mesh_unchanged(k))
+      return strcmp(meshes_[k]->style, "mesh/surface/stress") == 0 ? meshes_[k]->compute_vector(0) : NAN;
+  return NAN;
+}
+
 FixTunnelAdvance::~FixTunnelAdvance() {
   for (char *mid : mesh_ids_) free(mid);
 }

@@ -48,6 +48,12 @@ class FixTunnelAdvance : public Fix {
   double speed() const { return speed_; }  // [m/s] set advance rate
   double travelled() const { return face_ - face_start_; }
   bool in_chamber(double x, double z) const;
+  // The machine's parts by name (a mesh's fix ID, or a part of its
+  // wall/disc2d), for the fixes that read the soil's load on them.
+  bool has_part(const std::string &name) const;
+  // [N] the soil's force on the part along x, the same on every rank (a
+  // collective call with walls); NaN for a mesh without a force output
+  double part_force_x(const std::string &name);
 
  private:
   bool mesh_unchanged(size_t k) const;  // mesh fix k is still the one this fix was given

@@ -87,6 +87,38 @@ def cutterhead_solids(diameter, opening_ratio, openings):
     return out
 
 
+def choose_openings(a):
+    """The slot count: a number, or auto (the most slots, at least 1, each at
+    least min_slot d50 wide at this opening ratio); a slot narrower than the
+    largest disc is refused (no disc could ever pass it)."""
+    if a.openings == "auto":
+        if not a.d50 > 0.0:
+            sys.exit("make_meshes.py machine: --openings auto needs --d50 > 0")
+        n = max(1, int(math.floor(a.opening_ratio * a.diameter / (a.min_slot * a.d50) + 1e-9)))
+    else:
+        try:
+            n = int(a.openings)
+        except ValueError:
+            sys.exit(f"make_meshes.py machine: --openings must be a whole number >= 1 or auto, got '{a.openings}'")
+        if n < 1:
+            sys.exit(f"make_meshes.py machine: --openings must be a whole number >= 1 or auto, got '{a.openings}'")
+    slot = a.opening_ratio * a.diameter / n
+    if a.dmax > 0.0 and slot < a.dmax:
+        sys.exit(f"make_meshes.py machine: --openings {a.openings} makes slots {slot:.4g} m wide, narrower than the "
+                 f"largest disc ({a.dmax:.4g} m): use fewer openings (auto: slots of at least {a.min_slot:g} d50)")
+    return n, slot
+
+
+def write_slots(path, n, slot, a):
+    """slots.in, for the tunnel deck: the slot count and width it drew."""
+    d50 = a.d50 if a.d50 > 0.0 else float("nan")
+    path.write_text(f"# drawn by meshes/make_meshes.py machine --openings {a.openings}\n"
+                    f"variable openings_n index {n}\n"
+                    f"variable slot_width index {slot:.12g}\n"
+                    f"variable slot_d50 index {slot / d50:.6g}\n"
+                    f"variable slot_passes index {int(slot / d50 >= a.min_slot - 1e-9)}\n")
+
+
 def machine_segments(a):
     r = a.diameter / 2.0
     zc = a.ground_height - a.depth_ratio * a.diameter
@@ -102,7 +134,7 @@ def machine_segments(a):
     # `travel`, they still line the tunnel from the left boundary (x = 0).
     x_end = -abs(a.travel)
     cutter = [((xf, zc + lo), (xf, zc + hi))
-              for lo, hi in cutterhead_solids(a.diameter, a.opening_ratio, a.openings)]
+              for lo, hi in cutterhead_solids(a.diameter, a.opening_ratio, a.n_openings)]
     bulkhead = [((xb, zc - r), (xb, zc + r))]
     if not a.shield_length:
         # one pair of plates, shield and lining alike
@@ -160,13 +192,22 @@ def main(argv=None):
     m.add_argument("--lining-inset", type=float, default=0.0,
                    help="[m] lining radius below the shield's (with --shield-length)")
     m.add_argument("--opening-ratio", type=float, default=0.53)
-    m.add_argument("--openings", type=int, default=3, help="number of slots in the cutterhead")
+    m.add_argument("--openings", default="3",
+                   help="number of slots in the cutterhead, or auto: the most slots, at least 1, whose width "
+                        "is at least --min-slot x --d50")
+    m.add_argument("--d50", type=float, default=0.0, help="[m] median disc diameter (for auto and slots.in)")
+    m.add_argument("--dmax", type=float, default=0.0,
+                   help="[m] largest disc diameter: a narrower slot is refused (0: not checked)")
+    m.add_argument("--min-slot", type=float, default=6.0,
+                   help="narrowest slot auto allows, in d50 (discs arch across narrower ones)")
     a = ap.parse_args(argv)
     a.out.mkdir(parents=True, exist_ok=True)
     if a.what == "box":
         meshes = box_segments(a.width, a.height, a.wall_height)
     else:
+        a.n_openings, slot = choose_openings(a)
         meshes = machine_segments(a)
+        write_slots(a.out / "slots.in", a.n_openings, slot, a)
     for name, segs in meshes.items():
         write_stl(a.out / f"{name}.stl", name, segs, a.half_thickness, a.max_segment)
     written = [str(a.out / f"{n}.stl") for n in meshes]

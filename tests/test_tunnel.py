@@ -3,7 +3,7 @@
 
   invariants  machine advances exactly the set distance; exact particle
               bookkeeping (present + removed = initial) at every history row;
-              balance (the default) holds the chamber within one disc of its
+              balance holds the chamber within one disc of its
               fill at every removal, rate and solid remove their targets
               within one disc, the excavation ratio above 1.1 with rate; no
               particle centre inside the lining behind the bulkhead; the
@@ -14,9 +14,15 @@
               bookkeeping on both, displacement histories within 0.1 d50
   split       the same for 2 and 4 ranks split by fix rank_split (-var split
               balanced), and their particle shares near equal
+  epb         the default excavation, epb: the ground's stress measured
+              before the machine is placed (sigma_v0 against the overburden,
+              K0, the target in scene.csv and history.csv); the chamber
+              pressure reaches its target and stays within a stated band of
+              it; a lower support ratio removes more; exact bookkeeping
   restart     stopping at 0.45 m with a restart file and resuming to 0.6 m
               gives the run that went straight through (chamber pressure
-              included)
+              included; the default excavation, epb, whose servo state is
+              in the restart file)
   restart_pressure  the same in chamber_delete's pressure mode
   pressure    chamber_delete's pressure mode, asked for the face pressure,
               removes less than rate mode; asked for a thousandth of it, it
@@ -30,7 +36,7 @@
   lining      with machine friction, a moving lining drags the soil over it
               forward; a still one (lining still) leaves that soil behind
 
-  test_tunnel.py {invariants|ranks|split|restart|restart_pressure|pressure|extend|lining|refusals} --np N --ground DIR
+  test_tunnel.py {invariants|epb|ranks|split|restart|restart_pressure|pressure|extend|lining|refusals} --np N --ground DIR
 """
 import math
 import pathlib
@@ -41,7 +47,7 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
-from epb_testlib import DECKS, POST, check, history, main_np, run, thermo_blocks, workdir
+from epb_testlib import DECKS, POST, check, deck_defaults, history, main_np, run, thermo_blocks, workdir
 
 sys.path.insert(0, str(POST))
 import epb_post  # noqa: E402
@@ -64,14 +70,14 @@ def drive(np=NP, **extra):
 
 
 def invariants():
-    """The default excavation (balance) holds the chamber at its fill; rate
-    and solid remove their prescribed areas; the bookkeeping and the
-    geometry hold in every mode."""
+    """Excavation balance holds the chamber at its fill; rate and solid
+    remove their prescribed areas; the bookkeeping and the geometry hold in
+    every mode."""
     # history rows every 0.0002 m of prototype advance: more often than the
     # 50-step removals (0.00038 m here), so every removal's chamber area is read
-    out, text = drive(history_dx=0.0002)
+    out, text = drive(history_dx=0.0002, excavation="balance")
     s = epb_post.read_scene(out)
-    check(s["excavation"] == "balance", "the tunnel deck's default excavation", "balance", s["excavation"])
+    check(s["excavation"] == "balance", "the excavation asked for, in scene.csv", "balance", s["excavation"])
     final = thermo_blocks(text)[-1]
     face = final["tbm"][-1]
     target = 0.6 * s["lambda"]
@@ -124,6 +130,60 @@ def invariants():
         ratio = check_excavation_ratio(rows, s)
         lo, hi = ratio_range
         check(lo < ratio < hi, f"excavation ratio at the end, mode {mode}", f"in ({lo:g}, {hi:g})", f"{ratio:.4g}")
+
+
+def epb():
+    """The default excavation, epb, on the tiny scene, frictionless
+    conditioning (the soil that passes its 2.5 d50 slot best).
+
+    The ground's stress is measured before the machine is placed: sigma_v0
+    must be the overburden, (1 - n) rho g times the axis depth, within 15 %
+    (the band's discs carry the weight above them; n the band's planar
+    porosity), K0 = sigma_h0 / sigma_v0 within (0.3, 2), and the target the
+    ground's sigma_h0 times the support ratio, in scene.csv and in every
+    history row.  The tiny chamber holds a few discs, so its pressure is a
+    few contacts' (mostly 0, now and then several times its mean): the band
+    is wide.  At support ratio 0.25 the chamber pressure, averaged over the
+    last half of the drive, must lie within 0.5 to 2 times its target, and
+    the removal must start only once the chamber has filled (its solid
+    fraction at the first removal above the launch's).  A support ratio of
+    0.25 must remove more than 1 (the servo acts in the right direction).
+    Bookkeeping exact in both."""
+    runs = {}
+    for ratio in (1.0, 0.25):
+        out, text = drive(mu_cond=0, support_ratio=ratio, history_dx=0.0005)
+        s = epb_post.read_scene(out)
+        check(s["excavation"] == "epb", "the tunnel deck's default excavation (scene.csv)", "epb", s["excavation"])
+        rows = bookkeeping(out, f"epb, support ratio {ratio:g}")
+        runs[ratio] = (s, rows)
+    s, rows = runs[1.0]
+    rho, g = deck_defaults("rho", "g", scene="tiny")
+    depth = s["surface_z"] - s["axis_z"]
+    overburden = (1 - s["porosity"]) * float(rho) * float(g) * depth
+    check(abs(s["sigma_v0"] / overburden - 1) <= 0.15, "sigma_v0 at the axis before the machine [Pa]",
+          f"the overburden (1 - n) rho g z = {overburden:.4g} within 15 %", f"{s['sigma_v0']:.4g}")
+    check(0.3 < s["K0"] < 2.0, "K0 = sigma_h0 / sigma_v0 of the tiny ground", "in (0.3, 2)", f"{s['K0']:.3g}")
+    check(abs(s["K0"] - s["sigma_h0"] / s["sigma_v0"]) <= 1e-9 * s["K0"], "K0 in scene.csv",
+          f"sigma_h0 / sigma_v0 = {s['sigma_h0'] / s['sigma_v0']:.9g}", f"{s['K0']:.9g}")
+    for ratio, (sc, rr) in runs.items():
+        want = ratio * sc["sigma_h0"]
+        check(abs(sc["p_target"] - want) <= 1e-9 * want, f"p_target in scene.csv, support ratio {ratio:g} [Pa]",
+              f"{want:.9g}", f"{sc['p_target']:.9g}")
+        worst = max(abs(r["target_pressure"] - want) for r in rr)
+        check(worst <= 1e-6 * want, f"largest |history target_pressure - p_target|, support ratio {ratio:g} [Pa]",
+              "<= 1e-6 x target", f"{worst:.3g}")
+    s, rows = runs[0.25]
+    target = s["p_target"]
+    late = [r["chamber_pressure"] for r in rows if r["face_proto"] > 0.45]
+    mean = sum(late) / len(late)
+    check(0.5 * target <= mean <= 2.0 * target, "mean chamber pressure over the last half, support ratio 0.25 [Pa]",
+          f"within 0.5-2 x the target {target:.4g}", f"{mean:.4g} ({mean / target:.2f} x)")
+    first = next(k for k, r in enumerate(rows) if r["removed_area"] > 0)
+    check(rows[first]["chamber_solid"] > rows[0]["chamber_solid"],
+          "chamber solid fraction at the first removal, against the launch's", f"> {rows[0]['chamber_solid']:.3f}",
+          f"{rows[first]['chamber_solid']:.3f}")
+    low, high = runs[0.25][1][-1]["removed_area"], runs[1.0][1][-1]["removed_area"]
+    check(low > high, "area removed [m2], support ratio 0.25 against 1", f"> {high:.4g}", f"{low:.4g}")
 
 
 def bookkeeping(out, what):
@@ -377,10 +437,18 @@ def refusals():
               "got '0'", None),
              ({"depth_ratio": 10}, "deck tunnel: shell step 'meshes/make_meshes.py machine' failed: it made no ",
               "puts the invert below the base"),
-             ({"excavation": "bogus"}, "deck tunnel: 'excavation' must be balance|solid|rate|pressure, got 'bogus'",
-              None),
+             ({"excavation": "bogus"},
+              "deck tunnel: 'excavation' must be epb|balance|solid|rate|pressure, got 'bogus'", None),
              ({"removal_factor": 0.8}, "deck tunnel: 'removal_factor' must be >= 1, got '0.8': it scales a "
-              "prescribed rate; excavation balance deletes", None),
+              "prescribed rate; excavation epb removes", None),
+             ({"removal_factor": 0.8, "excavation": "balance"}, "deck tunnel: 'removal_factor' must be >= 1, got "
+              "'0.8': it scales a prescribed rate; excavation balance deletes", None),
+             # a slot narrower than the largest disc (no disc could pass it)
+             ({"openings": 40}, "deck tunnel: shell step 'meshes/make_meshes.py machine' failed: it made no ",
+              "narrower than the largest disc"),
+             ({"openings": "two"}, "deck tunnel: shell step 'meshes/make_meshes.py machine' failed: it made no ",
+              "--openings must be a whole number >= 1 or auto, got 'two'"),
+             ({"support_ratio": 0}, "deck tunnel: 'support_ratio' must be > 0, got '0'", None),
              ({"obs_r": 0.2}, "deck tunnel: 'point_A_circle_top_z(obs_a_depth=0.1,obs_r=0.2)' must be < ", None)]
     for extra, want, before in cases:
         out = workdir("tunnel_refused")
@@ -444,7 +512,8 @@ def old_restart_refused():
     data = bytearray((first / "tunnel_end.restart").read_bytes())
     at = data.find(b"chamber_delete\0") + len(b"chamber_delete\0") + 4
     version = np.frombuffer(bytes(data[at:at + 8]), dtype=np.float64)[0]
-    check(version == -3.0, "chamber_delete's restart record version in the file", -3.0, version)
+    # version 4: the default excavation, epb, keeps its servo's state
+    check(version == -4.0, "chamber_delete's restart record version in the file", -4.0, version)
     data[at:at + 8] = np.float64(0.001).tobytes()  # what a version-1 record starts with: the target area
     (first / "old.restart").write_bytes(bytes(data))
     out = workdir("tunnel_old_restart")
@@ -472,7 +541,7 @@ def old_restart_refused():
 
 
 if __name__ == "__main__":
-    {"invariants": invariants, "ranks": ranks, "split": split, "restart": restart, "pressure": pressure, "extend": extend,
+    {"invariants": invariants, "epb": epb, "ranks": ranks, "split": split, "restart": restart, "pressure": pressure, "extend": extend,
      "lining": lining, "refusals": refusals,
      # the chamber pressure servo resumed 216 steps into a 500-step removal
      # interval (its running mean is in the restart file); a target and gain
