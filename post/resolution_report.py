@@ -57,6 +57,8 @@ def load(path):
     scene = study["scene"] if study["scene"] != "not recorded" else f"D {study['D_over_d50']} d50"
     return {"dir": d, "scene": scene, "seed": study["seed"], "D_over_d50": float(study["D_over_d50"]),
             "particles": int(study["particles"]), "slot_d50": study["slot_d50"], "milestone": study["milestone"],
+            # reports written before the slot check: from the width
+            "slot_passes": study.get("slot_passes") or slot_passes_of(study["slot_d50"]),
             "variables": study["variables"], "cases": study["cases"],
             # reports written before the excavation modes and the readings
             # at the paper's instants were recorded: rate, the readings of then
@@ -65,6 +67,14 @@ def load(path):
                          else "the readings before commit a61a346"),
             "conclusions": epb_post.read_rows(d / "conclusions.csv"),
             "values": epb_post.read_rows(d / "conclusion_values.csv")}
+
+
+def slot_passes_of(slot_d50):
+    """'yes' for slots of at least 6 d50 (the soil passes), 'no' narrower, from study.csv's width."""
+    try:
+        return "yes" if float(slot_d50) >= 6 - 1e-9 else "no"
+    except ValueError:
+        return "not recorded"
 
 
 def physics(variables, numerics):
@@ -128,6 +138,7 @@ def gather(reports):
     scenes = {}
     for r in reports:
         s = scenes.setdefault(r["scene"], {"D_over_d50": r["D_over_d50"], "particles": [], "slot_d50": r["slot_d50"],
+                                           "slot_passes": r["slot_passes"],
                                            "variables": r["variables"], "cases": r["cases"], "seeds": [], "verdicts": {}, "values": {}})
         s["particles"].append(r["particles"])
         s["seeds"].append(r["seed"])
@@ -242,10 +253,14 @@ def main(argv=None):
     epb_post.write_csv(a.out / "resolution.csv", ["scene", "D_over_d50", "realizations", "id", "key_kind", "key",
                                                   "mean", "spread", "min", "max", "n"], rows)
     verdict_rows = []
+    # the scenes whose slots jam (narrower than 6 d50) are listed apart: their
+    # verdicts are the jammed face's, not counted across the paper's scenes
+    passing = [n for n, s in scenes.items() if s["slot_passes"] != "no"]
     for cid in texts:
         cl = [verdict_class(s["verdicts"].get(cid, [])) for s in scenes.values()]
+        kept = [c for n, c in zip(scenes, cl) if n in passing]
         verdict_rows.append((cid, texts[cid]["conclusion"], *map(class_label, cl),
-                             across_scenes(cl, list(scenes)), trend(cl)))
+                             across_scenes(kept, passing), trend(kept)))
     epb_post.write_csv(a.out / "verdicts.csv", ["id", "conclusion"] + list(scenes) + ["across", "trend"], verdict_rows)
     figures = plot_groups(scenes, texts, a.out)
     md = ["# The study across realizations and resolution", "",
@@ -254,9 +269,10 @@ def main(argv=None):
           + (f"{physics(reports[0]['variables'], a.numerics)} in every scene, and per scene as the table "
              f"gives them (the numerics: {', '.join(a.numerics)})" if a.numerics else reports[0]["variables"])
           + ".  Written by `post/resolution_report.py` from the reports of `post/study_report.py`:", ""]
-    md += ["| scene | D / d50 | slot [d50] | particles | realizations (ground seeds) | cases (mu_cond) | deck variables |",
-           "|---|---|---|---|---|---|---|"]
-    md += [f"| {n} | {s['D_over_d50']:g} | {s['slot_d50']} | {', '.join(map(str, s['particles']))} | "
+    md += ["| scene | D / d50 | slot [d50] | slots pass (>= 6 d50) | particles | realizations (ground seeds) | "
+           "cases (mu_cond) | deck variables |",
+           "|---|---|---|---|---|---|---|---|"]
+    md += [f"| {n} | {s['D_over_d50']:g} | {s['slot_d50']} | {s['slot_passes']} | {', '.join(map(str, s['particles']))} | "
            f"{len(s['seeds'])} ({', '.join(s['seeds'])}) | {s['cases']} | {s['variables']} |"
            for n, s in scenes.items()]
     if len({s["cases"] for s in scenes.values()}) > 1:
@@ -265,7 +281,9 @@ def main(argv=None):
     md += ["", "Verdict per scene: the paper's conclusion holds in every realization, in some, or in none "
            "(held / judged); the rules are study_report.py's.  Across the scenes: it holds on every ground of "
            "every scene judged, fails on every ground (a failure the realizations' spread does not close), flips "
-           "from one scene to another, or is decided by the realization where a scene says 'some'.", "",
+           "from one scene to another, or is decided by the realization where a scene says 'some'.  The across and "
+           "finest-scene columns count only the scenes whose slots pass (at least 6 d50): "
+           + (", ".join(passing) or "none") + "; a scene with narrower slots is listed apart (its face jams).", "",
            "| id | conclusion | " + " | ".join(scenes) + " | across the scenes | at the finest scenes |",
            "|---|---|" + "---|" * len(scenes) + "---|---|"]
     md += ["| " + " | ".join(row) + " |" for row in verdict_rows]

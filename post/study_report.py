@@ -27,6 +27,7 @@ present (a milestone or case missing) says so.
 """
 import argparse
 import functools
+import math
 import pathlib
 import sys
 
@@ -39,6 +40,15 @@ import tunnel_results  # noqa: E402
 FRICTIONS = (0.5, 0.3, 0.1, 0.0)
 BY_ADVANCE = {"S4": 0.3, "S5": 0.1, "S6": 0.0}  # rows whose values are by milestone, for one friction
 TIE_M = 1e-9  # [m] two positions closer than this are one (bin centres differ by round-off)
+# A displacement difference counts only beyond the noise floor: at least this
+# many d50 (prototype), or the realizations' spread where --noise-mm gives it.
+NOISE_D50 = 0.1
+# "generally decrease": the rank correlation of the quantity with the
+# friction (0.5 to 0) at least this
+RANK_CORRELATION = 0.8
+# "slight": the settlement above the cutterhead at friction 0.5 at most this
+# share of the largest surface settlement at friction 0
+SLIGHT = 0.25
 
 # The sentence of the paper each rule reads (sections 3 and 4).
 PAPER = {
@@ -70,6 +80,16 @@ PAPER = {
     "A1": "the average amplitude of the surface settlement above the cutterhead is about half of maximum "
           "settlement ... corresponds to DEM modeling in this study with the mu value between 0.1 and 0.3 (3.1)",
     "V4": "the settlement of soils under the cutterhead decreases with the increase of soil conditioning (4, Fig. 7)",
+    "S7": "it is worth pointing out that in the case without soil conditioning (mu = 0.5) the surface settlement "
+          "above the cutterhead is slight (3.1)",
+    "V5": "from mu = 0.5 to 0 ... the settlement of soils over the tunneling increases (3.2, Fig. 7 (1))",
+    "V6": "the biggest subsidence occurs in the area close to the cutter face (3.2, Fig. 7 (3))",
+    "V7": "above all, a suitable soil conditioning between mu = 0.3 and 0.1 can reduce the vertical ground "
+          "displacement during longitudinal tunneling (3.2)",
+    "H4": "above all, soil conditioning can generally reduce the horizontal displacement of ground during "
+          "longitudinal tunneling (3.3)",
+    "H5": "for the following advancing towards point C, a large horizontal displacement occurs rapidly in all "
+          "cases (3.3, Fig. 8b)",
 }
 # each dump parsed once: the report's measures and tunnel_results' figures share these
 read_field = functools.lru_cache(maxsize=None)(epb_post.read_dump)
@@ -115,8 +135,9 @@ def recorded_variables(runs):
 
 
 STUDY_COLUMNS = ["scene", "seed", "lambda", "particles", "D_over_d50", "slot_d50", "milestone", "cases",
-                 "variables", "measured", "held", "excavation", "advances", "converged"]
-CASE_COLUMNS = ["friction", "milestone", "excavation_ratio", "volume_loss_percent", "largest_settlement_mm"]
+                 "variables", "measured", "held", "excavation", "advances", "converged", "slot_passes"]
+CASE_COLUMNS = ["friction", "milestone", "excavation_ratio", "volume_loss_percent", "largest_settlement_mm",
+                "chamber_pressure_over_target", "trough_width_over_depth"]
 
 
 def excavation_of(at):
@@ -131,14 +152,26 @@ def excavation_of(at):
 
 def case_table(by_ms):
     """Per case and milestone: the excavation ratio (solid removed over the
-    solid the face swept), the volume loss and the largest settlement."""
+    solid the face swept), the volume loss, the largest settlement, the mean
+    chamber pressure over its target and the trough width i / z0."""
     out = []
     for f, cases_ in by_ms.items():
         for m, c in sorted(cases_.items()):
             if c.ok():
                 out.append((f"{f:g}", f"{m:g}", f"{c.excavation_ratio():.4g}", f"{c.volume_loss():.4g}",
-                            f"{c.s_max():.4g}"))
+                            f"{c.s_max():.4g}", fmt(c.chamber_pressure_ratio(), 4), fmt(c.trough_width(), 3)))
     return out
+
+
+def slot_passes(sc):
+    """'yes' where the cutterhead's slots are at least 6 d50 wide (the soil
+    can pass them), 'no' where narrower (discs arch across them: the
+    verdicts are the jammed face's, not the paper's), 'not recorded'."""
+    if "slot_passes" in sc:
+        return "yes" if sc["slot_passes"] >= 1 else "no"
+    if "openings" not in sc:
+        return "not recorded"
+    return "yes" if sc["opening_ratio"] * sc["diameter"] / sc["openings"] / sc["d50"] >= 6 - 1e-9 else "no"
 
 
 def ground_made(study):
@@ -234,10 +267,90 @@ class Case:
     def s_at(self, xd):
         return float(np.interp(xd, self.xd, self.s))
 
+    def noise_mm(self):
+        """The noise floor of a displacement [mm, prototype]: NOISE_D50 d50."""
+        return NOISE_D50 * self.sc["d50"] / self.lam * 1e3
+
     def above_cutterhead(self):
         """Surface vertical displacement over the machine head, |x/d| <= 0.5, + up [mm]."""
         sel = np.abs(self.xd) <= 0.5
         return float(-self.s[sel].mean())
+
+    def soil(self):
+        """The soil discs: not in the chamber or the tunnel, not touching the machine."""
+        return ~self.touching_machine()
+
+    def field_above_cutterhead(self):
+        """Mean vertical displacement [mm, + up] of the soil between the crown
+        and the surface within D/2 of the face (Fig. 7's soil above the
+        cutterhead)."""
+        p = self.p
+        crown = self.sc["axis_z"] + self.D / 2
+        sel = (np.abs(p["x"] - self.face) <= self.D / 2) & (p["z"] > crown) & self.soil()
+        return float(p["v_uz"][sel].mean() * 1e3 / self.lam) if sel.any() else float("nan")
+
+    def over_tunnel(self):
+        """The soil between the crown and the surface over the driven length,
+        from S1's window start (two diameters past the launch) to the face."""
+        p = self.p
+        x0 = self.sc["embed"] + tunnel_results.LAUNCH_D * self.D
+        crown = self.sc["axis_z"] + self.D / 2
+        return (p["x"] >= x0) & (p["x"] <= self.face) & (p["z"] > crown) & self.soil()
+
+    def settlement_over_tunnel(self):
+        """Mean vertical displacement [mm, + up] of the soil over the tunnel (over_tunnel)."""
+        sel = self.over_tunnel()
+        return float(self.p["v_uz"][sel].mean() * 1e3 / self.lam) if sel.any() else float("nan")
+
+    def ground_window(self):
+        """The soil within 3 D of the face ahead and the driven length behind
+        (from S1's window start), surface to 1 D below the invert."""
+        p = self.p
+        x0 = self.sc["embed"] + tunnel_results.LAUNCH_D * self.D
+        low = self.sc["axis_z"] - 1.5 * self.D
+        return (p["x"] >= x0) & (p["x"] <= self.face + 3 * self.D) & (p["z"] > low) & self.soil()
+
+    def mean_abs(self, key):
+        """Mean |displacement| [mm] of the soil in ground_window, key v_ux or v_uz."""
+        sel = self.ground_window()
+        return float(np.abs(self.p[key][sel]).mean() * 1e3 / self.lam) if sel.any() else float("nan")
+
+    def largest_subsidence_x(self):
+        """(x - face)/D of the soil disc with the largest subsidence in ground_window."""
+        p, sel = self.p, self.ground_window()
+        k = np.flatnonzero(sel)[int(np.argmin(p["v_uz"][sel]))]
+        return float((p["x"][k] - self.face) / self.D)
+
+    def trough_width(self):
+        """The longitudinal trough (Attewell and Woodman): the surface
+        settlement over S1's window fitted by least squares to S(x) = S_max
+        Phi(-(x - face)/i), whose value at the face is half the largest;
+        returns i over the axis depth z0 (NaN where nothing settles).  For
+        each i of a fine grid S_max is the linear least-squares value."""
+        w = self._window()
+        x = self.xd[w] * self.D  # model m from the face
+        s = self.s[w]
+        if not (s.max() > 0):
+            return float("nan")
+        z0 = self.sc["surface_z"] - self.sc["axis_z"]
+        best = (np.inf, float("nan"))
+        for i in np.linspace(0.02, 2.0, 991) * z0:
+            phi = 0.5 * np.array([math.erfc(v) for v in x / (i * math.sqrt(2))])
+            amp = float(np.dot(s, phi) / np.dot(phi, phi))
+            err = float(np.sum((s - amp * phi) ** 2))
+            if err < best[0]:
+                best = (err, i / z0)
+        return best[1]
+
+    def chamber_pressure_ratio(self):
+        """Mean chamber pressure over its target, history rows from 1 D past
+        the launch to the milestone (NaN where the law holds no pressure)."""
+        h = self.hist
+        if "target_pressure" not in h:
+            return float("nan")
+        lo = (self.sc["embed"] + self.D) / self.lam
+        sel = (h["face_proto"] >= lo) & (h["face_proto"] <= self.ms + 1e-9) & (h["target_pressure"] > 0)
+        return float(np.mean(h["chamber_pressure"][sel] / h["target_pressure"][sel])) if sel.any() else float("nan")
 
     def max_upheaval(self):
         """Largest surface heave from one diameter behind to three ahead of the face, + up [mm]."""
@@ -327,11 +440,12 @@ class Case:
         return float((p["x"][k] - self.face) / self.D), float((p["z"][k] - zc) / self.D)
 
     def ux_influence_area(self, threshold_mm=1.0):
-        """Area of the ground ahead of the face moved forward by more than
-        threshold_mm, in units of D^2: the disc areas of those particles."""
+        """Area of the ground ahead of the face moved along x by more than
+        threshold_mm, either way, in units of D^2: the disc areas of those
+        particles (a face that draws soil in moves it backwards)."""
         p = self.p
         ux = p["v_ux"] * 1e3 / self.lam
-        sel = (p["x"] > self.face) & (ux > threshold_mm)
+        sel = (p["x"] > self.face) & (np.abs(ux) > threshold_mm)
         return float(np.sum(np.pi * p["radius"][sel] ** 2) / self.D ** 2)
 
     def contacts(self):
@@ -373,44 +487,78 @@ def monotone(values, increasing, tie=0.0):
     return bool(np.all(d >= -tie) if increasing else np.all(d <= tie))
 
 
+def trend(values, increasing, floor):
+    """The verdict of "changes one way from friction 0.5 to 0" beyond a
+    noise floor: no step against it by more than floor, and the whole change
+    (last - first) larger than floor; a whole change within the floor is no
+    verdict ('not measured').  Returns (verdict, note)."""
+    vals = np.asarray(values, dtype=float)
+    if not np.all(np.isfinite(vals)):
+        return "not measured", "a value is not finite"
+    whole = (vals[-1] - vals[0]) * (1 if increasing else -1)
+    if abs(vals[-1] - vals[0]) <= floor:
+        return "not measured", f"the whole change {vals[-1] - vals[0]:.3g} is within the noise floor {floor:.3g}: no verdict"
+    ok = whole > floor and monotone(vals, increasing, floor)
+    return ("holds" if ok else "does not hold"), f"noise floor {floor:.3g}"
+
+
+def rank_correlation(x, y):
+    """Spearman's rank correlation of y with x (no ties in x; ties in y ranked by order)."""
+    rx = np.argsort(np.argsort(x)).astype(float)
+    ry = np.argsort(np.argsort(y, kind="stable"), kind="stable").astype(float)
+    if np.std(rx) == 0 or np.std(ry) == 0:
+        return float("nan")
+    return float(np.corrcoef(rx, ry)[0, 1])
+
+
 def fmt(v, digits=3):
     return "n/a" if v is None or (isinstance(v, float) and not np.isfinite(v)) else f"{v:.{digits}g}"
 
 
-def conclusions(at, by_ms, advances=(0.9, 1.4, 1.9), converged=3.4):
+def need_cases(at, fs, not_measured):
+    """Whether the cases of the frictions fs reached the report's milestone;
+    if not, not_measured(why) is called and False returned."""
+    absent = [f"{f:g}" for f in fs if f not in at]
+    short = [f"{f:g}" for f in fs if f in at and not at[f].ok()]
+    if absent or short:
+        notes = ([f"case(s) {', '.join(absent)} not run"] if absent else []) + \
+            ([f"case(s) {', '.join(short)} short of {at[float(short[0])].want:g} m"] if short else [])
+        not_measured("; ".join(notes))
+        return False
+    return True
+
+
+def conclusions(at, by_ms, advances=(0.9, 1.4, 1.9), converged=3.4, noise_mm=0.0):
     """Rows: (id, conclusion, quantity, {friction: value}, verdict, note).
     at: {friction: Case at the report's milestone}; by_ms: {friction:
     {milestone: Case}}; advances: the milestones of Figs. 4b-d; converged:
     the face position [prototype m] at which the A and B histories are read
-    as converged."""
+    as converged; noise_mm: the realizations' spread of a displacement
+    [mm], where known (the floor is at least NOISE_D50 d50)."""
     rows = []
     fr = [f for f in FRICTIONS if f in at and at[f].ok()]
+    floor = max([noise_mm] + [at[f].noise_mm() for f in fr])
 
     def row(cid, text, quantity, values, verdict, note=""):
         rows.append((cid, text, quantity, values, verdict, note))
 
     def need(fs, cid, text, quantity):
-        absent = [f"{f:g}" for f in fs if f not in at]
-        short = [f"{f:g}" for f in fs if f in at and not at[f].ok()]
-        if absent or short:
-            notes = ([f"case(s) {', '.join(absent)} not run"] if absent else []) + \
-                ([f"case(s) {', '.join(short)} short of {at[float(short[0])].want:g} m"] if short else [])
-            row(cid, text, quantity, {}, "not measured", "; ".join(notes))
-            return False
-        return True
+        return need_cases(at, fs, lambda why: row(cid, text, quantity, {}, "not measured", why))
 
     window = f"window from {tunnel_results.LAUNCH_D:g} D past the launch (the launch disturbance is not tunnelling) to 3 D ahead"
     t, q = "More conditioning, more surface settlement", "largest surface settlement [mm]"
     if len(fr) >= 2:
         v = {f: at[f].s_max() for f in fr}
-        row("S1", t, q, v, "holds" if monotone([v[f] for f in fr], True) else "does not hold",
-            f"monotone increase from friction 0.5 to 0 asked; {window}")
+        verdict, why = trend([v[f] for f in fr], True, floor)
+        row("S1", t, q, v, verdict, f"monotone increase from friction 0.5 to 0 asked; {why} mm; {window}")
     else:
         row("S1", t, q, {}, "not measured", "fewer than two cases")
-    t, q = "Upheaval above the cutterhead for 0.5 turns to subsidence for 0", "surface displacement over |x/d| <= 0.5, + up [mm]"
+    t, q = "Upheaval above the cutterhead for 0.5 turns to subsidence for 0", \
+        "mean vertical displacement of the soil from the crown to the surface within D/2 of the face, + up [mm]"
     if need((0.5, 0.0), "S2", t, q):
-        v = {f: at[f].above_cutterhead() for f in fr}
-        row("S2", t, q, v, "holds" if v[0.5] > 0 > v[0.0] else "does not hold")
+        v = {f: at[f].field_above_cutterhead() for f in fr}
+        row("S2", t, q, v, "holds" if v[0.5] > floor and v[0.0] < -floor else "does not hold",
+            f"above +{floor:.3g} mm at 0.5 and below -{floor:.3g} mm at 0 asked (the noise floor; Fig. 7's field)")
     t, q = "Distance from the largest settlement to the face shrinks with conditioning", "x/d of the largest settlement"
     if len(fr) >= 2:
         v = {f: at[f].x_of_s_max() for f in fr}
@@ -419,8 +567,10 @@ def conclusions(at, by_ms, advances=(0.9, 1.4, 1.9), converged=3.4):
         note = f"|x/d| must fall from 0.5 to 0, ties within {TIE_M:g} m; {window}"
         if edge:
             note += f"; the largest settlement lies at the window's start for friction {', '.join(f'{f:g}' for f in edge)}"
-        tie = TIE_M / at[fr[0]].D
-        row("S3", t, q, v, "holds" if monotone(dist, False, tie) else "does not hold", note)
+        # the noise floor as a distance: NOISE_D50 d50 over D (prototype)
+        tie = max(TIE_M, NOISE_D50 * at[fr[0]].sc["d50"]) / at[fr[0]].D
+        verdict, why = trend(dist, False, tie)
+        row("S3", t, q, v, verdict, note + f"; {why} (in x/d)")
     # advance effects: the milestones of Figs. 4b-d
     for cid, f, text, quantity in (
             ("S4", 0.3, "At friction 0.3 the advance adds upheaval", "largest heave near the face [mm] by advance"),
@@ -443,7 +593,12 @@ def conclusions(at, by_ms, advances=(0.9, 1.4, 1.9), converged=3.4):
                      + f"; deeper and at least half the face's advance forward ({asked:.3g} m) asked")
         else:
             up = [c.max_upheaval() for _, c in series]
-            holds = up[-1] > up[0] if cid == "S4" else (up[-1] <= up[0] and up[-1] < 0.5)
+            if cid == "S5" and up[0] <= floor:
+                row(cid, text, quantity, dict(zip((m for m, _ in series), up)), "not measured",
+                    f"friction {f:g}: no upheaval at {series[0][0]:g} m to erase (at most the noise floor "
+                    f"{floor:.3g} mm)")
+                continue
+            holds = up[-1] > up[0] + floor if cid == "S4" else (up[-1] <= up[0] and up[-1] < 0.5)
             vals, where = dict(zip((m for m, _ in series), up)), (
                 "; more at the last than at the first asked" if cid == "S4"
                 else "; at the last no more than at the first and below 0.5 mm asked")
@@ -535,15 +690,19 @@ def conclusions(at, by_ms, advances=(0.9, 1.4, 1.9), converged=3.4):
         row("H2", t, q, v, "holds" if ok else "does not hold",
             "soil discs outside the chamber and not touching the machine; within D/4 of the axis and D/2 of the "
             "face asked; (x-face)/D: " + ", ".join(f"{f:g}: {loc[f][0]:.2f}" for f in fr))
-    t, q = "The horizontal influence area shrinks with conditioning", "area ahead of the face with u_x > 1 mm [D^2]"
+    t, q = "The horizontal influence area shrinks with conditioning", "area ahead of the face with |u_x| > 1 mm [D^2]"
     if len(fr) >= 2:
         v = {f: at[f].ux_influence_area() for f in fr}
-        row("H3", t, q, v, "holds" if monotone([v[f] for f in fr], False) else "does not hold")
+        row("H3", t, q, v, "holds" if monotone([v[f] for f in fr], False) else "does not hold",
+            "both directions counted (a face that draws soil in moves it backwards)")
     t, q = "Contact forces above and ahead of the face fall with conditioning", "mean contact force there [N/m]"
     if len(fr) >= 2:
         v = {f: at[f].contact_force_ahead_above() for f in fr}
         vals = [v[f] for f in fr]
-        row("F1", t, q, v, "holds" if np.all(np.isfinite(vals)) and monotone(vals, False) else "does not hold")
+        rho = rank_correlation(fr, vals) if np.all(np.isfinite(vals)) else float("nan")
+        row("F1", t, q, v, "holds" if rho >= RANK_CORRELATION else "does not hold",
+            f"'generally': the rank correlation with the friction at least {RANK_CORRELATION:g} asked, "
+            f"got {rho:.2f}")
     t, q = "Settlement above the face is about half the largest (Attewell and Woodman) between friction 0.3 and 0.1", \
         "settlement at x/d = 0 / largest settlement"
     if need((0.3, 0.1), "A1", t, q):
@@ -552,18 +711,94 @@ def conclusions(at, by_ms, advances=(0.9, 1.4, 1.9), converged=3.4):
         # the rule reads friction 0.3 and 0.1: where either has no settlement
         # the ratio is undefined, and no verdict can be drawn from it
         undefined = [f"{f:g}" for f in (0.3, 0.1) if not at[f].s_max() > 0]
-        ok = (v[0.3] - 0.5) * (v[0.1] - 0.5) <= 0
+        ok = (v[0.3] - 0.5) * (v[0.1] - 0.5) <= 0 and v[0.3] > 0 and v[0.1] > 0
         verdict = "not measured" if undefined else ("holds" if ok else "does not hold")
-        row("A1", t, q, v, verdict, "the ratios of friction 0.3 and 0.1 on either side of 0.5 asked"
+        row("A1", t, q, v, verdict, "the ratios of friction 0.3 and 0.1 on either side of 0.5, both positive, asked"
             + (f"; n/a where nothing settles (friction {', '.join(none)})" if none else "")
             + (f"; undefined for friction {', '.join(undefined)}, so not judged" if undefined else ""))
     t, q = "Soil under the cutterhead settles less with conditioning", \
         "vertical displacement within D/2 below the invert, |x - face| <= D/2 [mm, + up]"
     if len(fr) >= 2:
         v = {f: at[f].under_cutterhead() for f in fr}
-        vals = [-v[f] for f in fr]
-        row("V4", t, q, v, "holds" if np.all(np.isfinite(vals)) and monotone(vals, False) else "does not hold",
-            "settlement (-u_z) must fall from 0.5 to 0")
+        verdict, why = trend([-v[f] for f in fr], False, floor)
+        row("V4", t, q, v, verdict, f"settlement (-u_z) must fall from 0.5 to 0; {why} mm")
+    rows += new_readings(at, fr, floor)
+    return rows
+
+
+def new_readings(at, fr, floor):
+    """The rules of the paper's statements that had none (S7, V5-V7, H4, H5)."""
+    rows = []
+
+    def row(cid, text, quantity, values, verdict, note=""):
+        rows.append((cid, text, quantity, values, verdict, note))
+
+    def need(fs, cid, text, quantity):
+        return need_cases(at, fs, lambda why: row(cid, text, quantity, {}, "not measured", why))
+
+    t, q = "Without conditioning the surface settlement above the cutterhead is slight", \
+        "|surface displacement over |x/d| <= 0.5| at 0.5 over the largest settlement at 0"
+    if need((0.5, 0.0), "S7", t, q):
+        ref = at[0.0].s_max()
+        v = {0.5: abs(at[0.5].above_cutterhead()) / ref if ref > floor else float("nan")}
+        if not ref > floor:
+            row("S7", t, q, v, "not measured", f"friction 0 settles no more than the noise floor {floor:.3g} mm")
+        else:
+            row("S7", t, q, v, "holds" if v[0.5] <= SLIGHT else "does not hold",
+                f"'slight': at most {SLIGHT:g} of friction 0's largest settlement ({ref:.3g} mm) asked")
+    t, q = "The settlement of the soil over the tunnelling increases with conditioning", \
+        "mean vertical displacement of the soil over the driven tunnel, crown to surface [mm, + up]"
+    if len(fr) >= 2:
+        v = {f: at[f].settlement_over_tunnel() for f in fr}
+        verdict, why = trend([-v[f] for f in fr], True, floor)
+        row("V5", t, q, v, verdict, f"settlement (-u_z) must grow from 0.5 to 0; {why} mm; from "
+            f"{tunnel_results.LAUNCH_D:g} D past the launch to the face")
+    t, q = "The biggest subsidence is close to the cutter face", "(x - face)/D of the soil disc that subsided most"
+    if fr:
+        v = {f: at[f].largest_subsidence_x() for f in fr}
+        row("V6", t, q, v, "holds" if all(abs(v[f]) <= 1.0 for f in fr) else "does not hold",
+            "within 1 D of the face in every case asked; the soil from 2 D past the launch to 3 D ahead, surface to "
+            "1 D below the invert, not touching the machine")
+    t, q = "A conditioning between 0.3 and 0.1 reduces the vertical displacement", \
+        "mean |u_z| of the soil from 2 D past the launch to 3 D ahead [mm]"
+    if need((0.5, 0.3, 0.1, 0.0), "V7", t, q):
+        v = {f: at[f].mean_abs("v_uz") for f in fr}
+        best = min(v[0.3], v[0.1])
+        ok = best < v[0.5] - floor and best < v[0.0] - floor
+        row("V7", t, q, v, "holds" if ok else "does not hold",
+            f"friction 0.3 or 0.1 below both 0.5 and 0 by more than the noise floor {floor:.3g} mm asked")
+    t, q = "Conditioning generally reduces the horizontal displacement", \
+        "mean |u_x| of the soil from 2 D past the launch to 3 D ahead [mm]"
+    if len(fr) >= 2:
+        v = {f: at[f].mean_abs("v_ux") for f in fr}
+        vals = [v[f] for f in fr]
+        rho = rank_correlation(fr, vals) if np.all(np.isfinite(vals)) else float("nan")
+        small = abs(vals[-1] - vals[0]) <= floor
+        row("H4", t, q, v, "not measured" if small else ("holds" if rho >= RANK_CORRELATION else "does not hold"),
+            f"'generally': the rank correlation with the friction at least {RANK_CORRELATION:g} asked, got "
+            f"{rho:.2f}" + (f"; the whole change within the noise floor {floor:.3g} mm: no verdict" if small else ""))
+    t, q = "Point C (axis) moves rapidly along x over the last D before the face, in all cases", \
+        "|change of C's u_x| over the last D before the face reaches it [mm] (the largest |C_x| before in the note)"
+    if need(FRICTIONS, "H5", t, q):
+        c0 = at[0.0]
+        D, xo = c0.d_proto(), c0.obs_x()
+        hi = xo - (c0.sc["obs_r"] + c0.p["radius"].max()) / c0.lam
+        short = [f for f in fr if not at[f].reaches(hi)]
+        if short:
+            row("H5", t, q, {}, "not measured",
+                f"the drive ends before the face reaches {hi:.3g} m for friction {', '.join(f'{f:g}' for f in short)}")
+        else:
+            jump, before = {}, {}
+            for f in fr:
+                start = at[f].point("cx", xo - D)
+                last = at[f].history_of("cx", xo - D, hi, "c_count")
+                earlier = at[f].history_of("cx", 0.0, xo - D)
+                jump[f] = float(np.abs(last - start).max()) if last.size else float("nan")
+                before[f] = float(np.abs(earlier).max()) if earlier.size else 0.0
+            ok = all(np.isfinite(jump[f]) and jump[f] > before[f] for f in fr)
+            row("H5", t, q, jump, "holds" if ok else "does not hold",
+                f"face {xo - D:.3g}-{hi:.3g} m (C whole); the change larger than the largest |C_x| before, in every "
+                "case: " + ", ".join(f"{f:g}: {before[f]:.3g} mm" for f in fr))
     return rows
 
 
@@ -641,6 +876,9 @@ def main(argv=None):
                     help="prototype face position at which the A and B histories are read as converged (V1, V2, H1)")
     ap.add_argument("--title", default="")
     ap.add_argument("--wall-times", default="", help="text for the report's wall-time line")
+    ap.add_argument("--noise-mm", type=float, default=0.0,
+                    help="the realizations' spread of a displacement [mm, prototype]: a difference counts only "
+                         "beyond it (and beyond 0.1 d50 in any case)")
     ap.add_argument("--cases", default=None,
                     help="frictions of the cases to report, comma-separated (default: every tunnel_mu folder)")
     a = ap.parse_args(argv)
@@ -675,7 +913,9 @@ def main(argv=None):
                             read_field=read_field, read_contacts=read_contacts)
     apr = rotation_plot({f: c for f, c in at.items() if c.ok()}, out, plt)
     excavation_plot(by_ms, out, plt)
-    rows = conclusions(at, by_ms, advances, a.converged)
+    if a.noise_mm < 0 or not math.isfinite(a.noise_mm):
+        sys.exit(f"study_report.py: --noise-mm {a.noise_mm:g} must be a finite number >= 0")
+    rows = conclusions(at, by_ms, advances, a.converged, a.noise_mm)
     epb_post.write_csv(out / "conclusions.csv", ["id", "conclusion", "quantity", "values", "verdict", "note", "paper"],
                        [(i, t, q, "; ".join(f"{k:g}: {fmt(v) if not isinstance(v, str) else v}" for k, v in vals.items()),
                          verdict, note, PAPER[i]) for i, t, q, vals, verdict, note in rows])
@@ -695,7 +935,7 @@ def main(argv=None):
                        [(made["scene"], made["seed"], f"{sc['lambda']:g}", int(sc["particles"]),
                          f"{sc['diameter'] / sc['d50']:.2f}", slot_d50(sc), f"{a.milestone:g}",
                          " ".join(f"{f:g}" for f in runs), variables, measured, held, excavation,
-                         " ".join(f"{x:g}" for x in advances), f"{a.converged:g}")])
+                         " ".join(f"{x:g}" for x in advances), f"{a.converged:g}", slot_passes(sc))])
     md = [f"# {a.title or 'EPB soil-conditioning study'}", "",
           f"Cases (interparticle friction in the conditioning zone): {', '.join(f'{f:g}' for f in runs)}. "
           f"Scene: lambda {sc['lambda']:g} (N g on a 1/N model of the paper's 4 x 2 m ground), "
@@ -703,20 +943,30 @@ def main(argv=None):
           f"= {sc['diameter'] / sc['d50']:.1f} d50, cutterhead slots {slot_d50(sc)} d50 wide; ground seed "
           f"{made['seed']}.  Figures at advance {a.milestone:g} m unless noted.",
           "", f"{held} of {measured} measured conclusions hold at this scene size "
-          f"({len(rows) - measured} not measurable from the runs present).", ""]
+          f"({len(rows) - measured} not measurable from the runs present or within the noise floor).", ""]
+    if slot_passes(sc) == "no":
+        md += [f"**The cutterhead's slots are {slot_d50(sc)} d50 wide, narrower than 6 d50: discs arch across them, "
+               "so these verdicts are the jammed face's, listed apart from the paper's scale "
+               "(post/resolution_report.py).**", ""]
     md += [f"Deck variables beside the defaults (every case): {variables}.  Excavation: {excavation} "
            f"(fix chamber_delete; doc/fix_chamber_delete.md).", ""]
     md += ["Readings: the fields at advance " + f"{a.milestone:g} m; the advance series (S4-S6) at "
            + ", ".join(f"{x:g}" for x in advances) + f" m; A and B once converged, with the face at {a.converged:g} m; "
            "C up to the cutterhead's arrival.  Each rule is printed with the paper's sentence it reads.", ""]
-    md += ["| friction | advance [m] | excavation ratio | volume loss [%] | largest settlement in S1's window [mm] |",
-           "|---|---|---|---|---|"]
-    md += [f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]} |" for r in case_rows]
+    md += ["| friction | advance [m] | excavation ratio | volume loss [%] | largest settlement in S1's window [mm] "
+           "| chamber pressure / target | trough width i / z0 |",
+           "|---|---|---|---|---|---|---|"]
+    md += ["| " + " | ".join(r) + " |" for r in case_rows]
     md += ["", "Excavation ratio: the solid area removed over the solid area of the undisturbed ground the face "
            "swept, (1 - n) D x advance.  Volume loss: the surface settlement trough (settlement integrated "
            "along x, heave negative) over D x advance.  Largest settlement: over S1's window, from "
            f"{tunnel_results.LAUNCH_D:g} D past the launch (the launch disturbs the ground nearer it: that is not tunnelling) to "
-           "3 D ahead of the face; the settlement figures show the whole surface.", ""]
+           "3 D ahead of the face; the settlement figures show the whole surface.  Chamber pressure / target: "
+           "the mean over the history rows from 1 D past the launch (excavation epb; n/a in the laws that hold no "
+           "pressure).  Trough width: the surface settlement over S1's window fitted to Attewell and Woodman's "
+           "cumulative Gaussian, S_max Phi(-(x - face) / i), i over the axis depth z0 (sands: 0.25-0.45, "
+           f"O'Reilly and New 1982).  A displacement difference counts beyond the noise floor, "
+           f"{NOISE_D50:g} d50 or --noise-mm ({a.noise_mm:g} mm).", ""]
     if a.wall_times:
         md += [f"Wall times: {a.wall_times}", ""]
     md += ["| id | conclusion | the paper's sentence | quantity | " + " | ".join(f"mu {f:g}" for f in FRICTIONS)

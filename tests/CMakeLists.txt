@@ -92,7 +92,7 @@ function(epb_ground_tests prefix script)
                          PROCESSORS ${np} FIXTURES_REQUIRED tiny_ground)
   endforeach()
 endfunction()
-epb_ground_tests(tunnel test_tunnel.py invariants:1 invariants:2 ranks:1 split:2 restart:1 restart:2 restart_pressure:1
+epb_ground_tests(tunnel test_tunnel.py invariants:1 invariants:2 epb:1 epb:2 ranks:1 split:2 restart:1 restart:2 restart_pressure:1
                  pressure:1 pressure:2 extend:1 extend:2 lining:1 lining:2 refusals:1)
 epb_ground_tests(contact_path test_contact_path.py tunnel:1 tunnel:2 walls:1 machine:1 machine:2)
 # what a researcher opens: the VTK series read by VTK and by ParaView itself

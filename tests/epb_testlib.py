@@ -120,6 +120,23 @@ def history(out):
     return [dict(zip(cols, map(float, row))) for row in zip(*cols.values())]
 
 
+def servo_spread(rows):
+    """The epb servo's chamber pressure about its target over a drive's
+    history rows, from the first row where the chamber had reached it
+    (removal begun): (mean p / target, RMS of (p - target) / target over the
+    first and over the second half of those rows).  None before removal."""
+    begun = [r for r in rows if r["removed_area"] > 0 and r["target_pressure"] > 0]
+    if len(begun) < 4:
+        return None
+    e = [(r["chamber_pressure"] - r["target_pressure"]) / r["target_pressure"] for r in begun]
+    half = len(e) // 2
+
+    def rms(v):
+        return (sum(x * x for x in v) / len(v)) ** 0.5
+
+    return 1 + sum(e) / len(e), rms(e[:half]), rms(e[half:])
+
+
 def make_box(outdir, width, height, **kw):
     args = [sys.executable, str(MESHES / "make_meshes.py"), "box", "--width", str(width),
             "--height", str(height), "--out", str(outdir)]

@@ -28,7 +28,7 @@ import sys
 
 import numpy as np
 
-from epb_testlib import DECKS, POST, check, history, main_np, run, thermo_blocks, workdir
+from epb_testlib import DECKS, POST, check, history, main_np, run, servo_spread, thermo_blocks, workdir
 
 sys.path.insert(0, str(POST))
 import epb_post  # noqa: E402
@@ -128,11 +128,24 @@ def bookkeeping(out, name):
 
 def tunnel():
     speed = 1.0  # 10x the paper's 0.1 m/s
-    out, _, text = drive("fast", speed=speed)
+    # under the default excavation, epb: frictionless conditioning and a
+    # quarter of sigma_h0, which the tiny chamber reaches (at friction 0.1
+    # and the full sigma_h0 its 2.5 d50 slot keeps the chamber short of it,
+    # so nothing would be removed)
+    out, _, text = drive("fast", speed=speed, mu_cond=0, support_ratio=0.25)
     rows = bookkeeping(out, "advance 1 m/s")
     vmax = max(v for b in thermo_blocks(text) if "vmax" in b for v in b["vmax"])
     check(vmax < 10 * speed, "largest particle speed at 1 m/s advance [m/s]", f"< {10 * speed:g}", f"{vmax:.3f}")
     check(rows[-1]["removed_area"] > 0, "area excavated at 1 m/s [m2]", "> 0", f"{rows[-1]['removed_area']:.3g}")
+    # the default excavation, epb, at 10x the advance rate: the chamber
+    # pressure about its target, stated; a servo gone unstable would grow
+    # without bound (the tiny chamber's few contacts make it spiky)
+    spread = servo_spread(rows)
+    check(spread is not None, "removal under epb at 1 m/s", "begun", "begun" if spread else "never")
+    print(f"epb at 1 m/s: mean p / target {spread[0]:.3f}, RMS relative deviation {spread[1]:.2f} then "
+          f"{spread[2]:.2f}")
+    check(spread[2] <= 3 * spread[1], "RMS deviation of the chamber pressure at 1 m/s, second half against first",
+          f"<= 3 x {spread[1]:.2f}", f"{spread[2]:.2f}")
 
     out, _, _ = drive("overdraw", excavation="rate", removal_factor=5)
     rows = bookkeeping(out, "removal 5x the swept rate")

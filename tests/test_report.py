@@ -31,7 +31,12 @@ NP = main_np()
 GROUND = pathlib.Path(sys.argv[sys.argv.index("--ground") + 1]).resolve()
 OBS_X, MILESTONES = 0.6, [0.4, 0.5, 0.6, 1.2]
 READINGS = ["--milestone", "0.5", "--advances", "0.4,0.5,0.6", "--converged", "1.2"]
-EXPECTED_IDS = ["S1", "S2", "S3", "S4", "S5", "S6", "V1", "V2", "V3", "H1", "H2", "H3", "F1", "A1", "V4"]
+EXPECTED_IDS = ["S1", "S2", "S3", "S4", "S5", "S6", "V1", "V2", "V3", "H1", "H2", "H3", "F1", "A1", "V4",
+                "S7", "V5", "V6", "V7", "H4", "H5"]
+# the reasons a row may give for no verdict on the tiny study: a friction
+# whose ratio is undefined (A1), a change within the noise floor, no
+# upheaval to erase (S5)
+NO_VERDICT_REASONS = ("undefined", "noise floor", "no upheaval")
 
 
 def tiny_study(study, ground):
@@ -71,16 +76,21 @@ def main():
             # S4-S6 compare three advances of one friction; A1's rule reads
             # friction 0.3 and 0.1 (its ratio is undefined for a case where
             # nothing settles); V2 reads friction 0.5 alone
-            want = {"S4": 3, "S5": 3, "S6": 3, "A1": 2, "V2": 1}.get(r["id"], 4)
+            want = {"S4": 3, "S5": 3, "S6": 3, "A1": 2, "V2": 1, "S7": 1}.get(r["id"], 4)
             numbers = [c.split()[0] for c in cells]
             finite = [n for n in numbers if _finite(n)]
             if len(finite) < want:
                 bad.append(f"{r['id']}: {len(finite)} finite values of {want} ({r['values']})")
     measured = sum(r["verdict"] != "not measured" for r in rows)
     check(not bad, f"rows filled from data ({measured} measured of {len(rows)})", "no defects", "; ".join(bad) or 0)
-    # every row but A1, whose ratio is undefined where friction 0.3 or 0.1 does not settle
-    check(measured >= len(EXPECTED_IDS) - 1, "conclusions measurable on the tiny study", f">= {len(EXPECTED_IDS) - 1}",
-          measured)
+    # every row is measured on the tiny study's runs, or says why no verdict
+    # can be drawn from them (no case or milestone is missing there)
+    unexplained = [f"{r['id']}: {r['note'][:80]}" for r in rows if r["verdict"] == "not measured"
+                   and not any(w in r["note"] for w in NO_VERDICT_REASONS)]
+    check(not unexplained, "rows not measured on the tiny study for another reason than noise or undefined",
+          "none", "; ".join(unexplained) or "none")
+    check(measured >= len(EXPECTED_IDS) // 2, "conclusions measurable on the tiny study",
+          f">= {len(EXPECTED_IDS) // 2}", measured)
     unquoted = [r["id"] for r in rows if len(r["paper"]) < 40]
     check(not unquoted, "rows without the paper's sentence", "none", unquoted)
     table = epb_post.read_rows(rep / "cases.csv")

@@ -24,7 +24,8 @@ import sys
 
 import numpy as np
 
-from epb_testlib import DECKS, POST, ROOT, check, deck_defaults, main_np, make_packing, run, thermo_blocks, workdir
+from epb_testlib import (DECKS, POST, ROOT, check, deck_defaults, history, main_np, make_packing, run, servo_spread,
+                         thermo_blocks, workdir)
 
 sys.path.insert(0, str(POST))
 import epb_post  # noqa: E402
@@ -137,7 +138,9 @@ def stiff():
 
 
     if "--ground" in sys.argv:
-        tunnel_stiff(pathlib.Path(sys.argv[sys.argv.index("--ground") + 1]).resolve())
+        ground = pathlib.Path(sys.argv[sys.argv.index("--ground") + 1]).resolve()
+        tunnel_stiff(ground)
+        tunnel_stiff_epb(ground)
 
 
 def tunnel_stiff(ground):
@@ -182,6 +185,47 @@ def tunnel_stiff(ground):
         bound = math.sqrt(2 * energy / m50) + 10 * 0.4
         check(vmax < bound, f"largest particle speed, tunnel kn x{factor} on a ground settled at x1 [m/s]",
               f"< {bound:.2f} (its stored elastic energy released, plus 10x the advance rate)", f"{vmax:.3f}")
+
+
+def tunnel_stiff_epb(ground):
+    """The epb servo where the numerics are hard: the tiny drive with
+    frictionless conditioning at kn x1, x10, x100, the target the x1 run's
+    support ratio 0.25 of sigma_h0 given to all three (a ground settled at
+    x1 read through stiffer springs shows a stress it does not carry).  The
+    chamber's pressure, from the first removal on, must average within
+    0.6-1.5 x its target, every quarter of the drive within 0.4-2.5 x, and
+    its RMS relative deviation over the second half be at most 3 x the first
+    half's: the tiny chamber's pressure is a few contacts' (spikes of several
+    times the mean), so a stable servo's spread stays of the same order; an
+    unstable one grows without bound.  Each run's figures are printed."""
+    target = None
+    for factor in (1, 10, 100):
+        out = workdir(f"tunnel_epb_kn{factor}")
+        extra = {"support_ratio": 0.25} if target is None else {"epb_pressure": target}
+        run(DECKS / "tunnel/in.tunnel",
+            {"scene": "tiny", "ground": ground, "out": out, "speed": 0.4, "chamber_length": 0.25, "milestones": 0.6,
+             "last_milestone": 0.6, "mu_cond": 0, "kn": KN * factor, "kt": KT * factor, "history_dx": 0.0005,
+             "python": sys.executable, "progress": 10000000, **extra}, np=NP, cwd=out, timeout=1200)
+        if target is None:
+            target = epb_post.read_scene(out)["p_target"]
+        rows = history(out)
+        bad = sum(r["accounted"] != r["initial"] for r in rows)
+        check(bad == 0, f"history rows where present + removed != initial, epb kn x{factor}", 0, bad)
+        spread = servo_spread(rows)
+        check(spread is not None, f"removal under epb, kn x{factor}", "begun (the chamber reached its target)",
+              "begun" if spread else "never")
+        mean, first, second = spread
+        begun = [r["chamber_pressure"] / r["target_pressure"] for r in rows if r["removed_area"] > 0]
+        q = len(begun) // 4
+        quarters = [sum(begun[k * q:(k + 1) * q]) / q for k in range(4)]
+        print(f"epb kn x{factor}: target {target:.4g} Pa, mean p / target {mean:.3f}, quarters "
+              + ", ".join(f"{x:.2f}" for x in quarters) + f", RMS relative deviation {first:.2f} then {second:.2f}")
+        check(0.6 <= mean <= 1.5, f"mean chamber pressure / target from the first removal, kn x{factor}", "0.6-1.5",
+              f"{mean:.3f}")
+        check(all(0.4 <= x <= 2.5 for x in quarters), f"chamber pressure / target by quarter, kn x{factor}",
+              "each within 0.4-2.5", ", ".join(f"{x:.2f}" for x in quarters))
+        check(second <= 3 * first, f"RMS deviation of the chamber pressure, second half against first, kn x{factor}",
+              f"<= 3 x {first:.2f}", f"{second:.2f}")
 
 
 if __name__ == "__main__":
