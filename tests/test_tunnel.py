@@ -42,6 +42,7 @@ import math
 import pathlib
 import re
 import shutil
+import subprocess
 import sys
 import xml.etree.ElementTree as ET
 
@@ -153,6 +154,7 @@ def epb():
     for ratio in (1.0, 0.25):
         out, text = drive(mu_cond=0, support_ratio=ratio, history_dx=0.0005)
         s = epb_post.read_scene(out)
+        s["_run"] = str(out)
         check(s["excavation"] == "epb", "the tunnel deck's default excavation (scene.csv)", "epb", s["excavation"])
         rows = bookkeeping(out, f"epb, support ratio {ratio:g}")
         runs[ratio] = (s, rows)
@@ -184,6 +186,30 @@ def epb():
           f"{rows[first]['chamber_solid']:.3f}")
     low, high = runs[0.25][1][-1]["removed_area"], runs[1.0][1][-1]["removed_area"]
     check(low > high, "area removed [m2], support ratio 0.25 against 1", f"> {high:.4g}", f"{low:.4g}")
+    control_table(runs[0.25][0], rows)
+
+
+def control_table(sc, rows):
+    """post/chamber_control.py on the support-ratio-0.25 case: its windows'
+    pressure over target is the history rows' mean in each window, and its
+    cumulative excavation ratio is history.csv's at the end."""
+    out = pathlib.Path(sc["_run"])
+    table = workdir("control")
+    p = subprocess.run([sys.executable, str(POST / "chamber_control.py"), str(out), "--window", "0.05", "--from-d",
+                        "0.5", "--out", str(table)], capture_output=True, text=True)
+    check(p.returncode == 0, "post/chamber_control.py exit status", 0, f"{p.returncode} {p.stderr[-300:]}")
+    windows = epb_post.read_rows(table / "windows.csv")
+    lo, hi = float(windows[0]["face_from_proto"]), float(windows[0]["face_to_proto"])
+    sel = [r["chamber_pressure"] / r["target_pressure"] for r in rows if lo <= r["face_proto"] <= hi]
+    want = sum(sel) / len(sel)
+    got = float(windows[0]["pressure_over_target"])
+    check(abs(got - want) <= 1e-3 * want, f"chamber_control's first window p / target ({lo:g}-{hi:g} m)",
+          f"{want:.4g} (history.csv's rows)", f"{got:.4g}")
+    case = epb_post.read_rows(table / "cases.csv")[0]
+    want = rows[-1]["excavation_ratio"]
+    got = float(case["excavation_ratio_cumulative"])
+    check(abs(got - want) <= 1e-3 * want, "chamber_control's cumulative excavation ratio", f"{want:.4g}",
+          f"{got:.4g}")
 
 
 def bookkeeping(out, what):
