@@ -49,6 +49,8 @@ RANK_CORRELATION = 0.8
 # "slight": the settlement above the cutterhead at friction 0.5 at most this
 # share of the largest surface settlement at friction 0
 SLIGHT = 0.25
+# the widest trough the Attewell-Woodman fit tries, in axis depths
+TROUGH_MAX = 3.0
 
 # The sentence of the paper each rule reads (sections 3 and 4).
 PAPER = {
@@ -159,8 +161,13 @@ def case_table(by_ms):
         for m, c in sorted(cases_.items()):
             if c.ok():
                 out.append((f"{f:g}", f"{m:g}", f"{c.excavation_ratio():.4g}", f"{c.volume_loss():.4g}",
-                            f"{c.s_max():.4g}", fmt(c.chamber_pressure_ratio(), 4), fmt(c.trough_width(), 3)))
+                            f"{c.s_max():.4g}", fmt(c.chamber_pressure_ratio(), 4), trough_text(c.trough_width())))
     return out
+
+
+def trough_text(k):
+    """The case table's trough width: i / z0, or no trough where the fit ran to its widest."""
+    return f"> {TROUGH_MAX:g} (no trough)" if k == float("inf") else fmt(k, 3)
 
 
 def slot_passes(sc):
@@ -325,8 +332,10 @@ class Case:
         """The longitudinal trough (Attewell and Woodman): the surface
         settlement over S1's window fitted by least squares to S(x) = S_max
         Phi(-(x - face)/i), whose value at the face is half the largest;
-        returns i over the axis depth z0 (NaN where nothing settles).  For
-        each i of a fine grid S_max is the linear least-squares value."""
+        returns i over the axis depth z0 (NaN where nothing settles; inf
+        where the best fit is at the grid's widest, TROUGH_MAX: no trough,
+        a collapse's plateau).  For each i of a fine grid S_max is the
+        linear least-squares value."""
         w = self._window()
         x = self.xd[w] * self.D  # model m from the face
         s = self.s[w]
@@ -334,13 +343,14 @@ class Case:
             return float("nan")
         z0 = self.sc["surface_z"] - self.sc["axis_z"]
         best = (np.inf, float("nan"))
-        for i in np.linspace(0.02, 2.0, 991) * z0:
+        grid = np.linspace(0.02, TROUGH_MAX, 991)
+        for i in grid * z0:
             phi = 0.5 * np.array([math.erfc(v) for v in x / (i * math.sqrt(2))])
             amp = float(np.dot(s, phi) / np.dot(phi, phi))
             err = float(np.sum((s - amp * phi) ** 2))
             if err < best[0]:
                 best = (err, i / z0)
-        return best[1]
+        return float("inf") if best[1] >= grid[-1] - 1e-12 else best[1]
 
     def chamber_pressure_ratio(self):
         """Mean chamber pressure over its target, history rows from 1 D past
@@ -748,7 +758,11 @@ def new_readings(at, fr, floor):
                 f"'slight': at most {SLIGHT:g} of friction 0's largest settlement ({ref:.3g} mm) asked")
     t, q = "The settlement of the soil over the tunnelling increases with conditioning", \
         "mean vertical displacement of the soil over the driven tunnel, crown to surface [mm, + up]"
-    if len(fr) >= 2:
+    x0 = (at[fr[0]].sc["embed"] / at[fr[0]].lam + tunnel_results.LAUNCH_D * at[fr[0]].d_proto()) if fr else 0.0
+    if len(fr) >= 2 and at[fr[0]].ms <= x0 + 1e-9:
+        row("V5", t, q, {}, "not measured", f"the face at {at[fr[0]].ms:g} m is within {tunnel_results.LAUNCH_D:g} D "
+            f"of the launch ({x0:.3g} m): no driven length to read")
+    elif len(fr) >= 2:
         v = {f: at[f].settlement_over_tunnel() for f in fr}
         verdict, why = trend([-v[f] for f in fr], True, floor)
         row("V5", t, q, v, verdict, f"settlement (-u_z) must grow from 0.5 to 0; {why} mm; from "

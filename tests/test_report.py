@@ -35,8 +35,8 @@ EXPECTED_IDS = ["S1", "S2", "S3", "S4", "S5", "S6", "V1", "V2", "V3", "H1", "H2"
                 "S7", "V5", "V6", "V7", "H4", "H5"]
 # the reasons a row may give for no verdict on the tiny study: a friction
 # whose ratio is undefined (A1), a change within the noise floor, no
-# upheaval to erase (S5)
-NO_VERDICT_REASONS = ("undefined", "noise floor", "no upheaval")
+# upheaval to erase (S5), a face still within 2 D of the launch (V5)
+NO_VERDICT_REASONS = ("undefined", "noise floor", "no upheaval", "of the launch")
 
 
 def tiny_study(study, ground):
