@@ -403,17 +403,20 @@ double FixChamberDelete::choose(const std::vector<Candidate> &chamber, double ar
 // and last mean) and the particle count, so a resumed run takes the same
 // servo decisions as a straight one; version 3 the balance fill, the
 // chamber area and the travel at the drive's start; version 4 the law's own
-// state after them (its count first).  A law without state (rate, solid,
-// pressure, balance) writes version 3, as before the laws had files.
+// state (its count first); version 5 the face support's running sum (its
+// samples are the pressure's) and last mean before the law's state.  A
+// record of version 3 or 4 resumes with the support's sum at zero and its
+// mean unknown: the first interval's face support (an output) reads low.
 namespace {
 const double VERSION_3 = -3.0;
 const double VERSION_4 = -4.0;
+const double VERSION_5 = -5.0;
 const int VERSION_3_SIZE = 13;
 }  // namespace
 
 void FixChamberDelete::write_restart(FILE *fp) {
   const std::vector<double> law = law_->state();
-  std::vector<double> list = {law.empty() ? VERSION_3 : VERSION_4,
+  std::vector<double> list = {VERSION_5,
                               target_area_,
                               removed_area_,
                               static_cast<double>(removed_),
@@ -425,11 +428,11 @@ void FixChamberDelete::write_restart(FILE *fp) {
                               static_cast<double>(in_chamber_),
                               fill_,
                               chamber_area_,
-                              start_travelled_};
-  if (!law.empty()) {
-    list.push_back(static_cast<double>(law.size()));
-    list.insert(list.end(), law.begin(), law.end());
-  }
+                              start_travelled_,
+                              support_sum_,
+                              support_,
+                              static_cast<double>(law.size())};
+  list.insert(list.end(), law.begin(), law.end());
   if (comm->me == 0) {
     int size = static_cast<int>(list.size() * sizeof(double));
     fwrite(&size, sizeof(int), 1, fp);
@@ -439,12 +442,15 @@ void FixChamberDelete::write_restart(FILE *fp) {
 
 void FixChamberDelete::restart(char *buf) {
   const double *list = reinterpret_cast<double *>(buf);
-  if (list[0] != VERSION_3 && list[0] != VERSION_4)
+  if (list[0] != VERSION_3 && list[0] != VERSION_4 && list[0] != VERSION_5)
     epb_args::fail(error, this,
                    "restart record is of an older version (without the balance fill or the pressure "
                    "servo's state): resume from a restart this version wrote, or start from the ground");
   const size_t law_size = law_->state().size();
-  const size_t saved = list[0] == VERSION_4 ? static_cast<size_t>(list[VERSION_3_SIZE]) : 0;
+  const bool v5 = list[0] == VERSION_5;
+  // where the law's count is: after the version-3 fields (4), after the support's two (5)
+  const int law_at = VERSION_3_SIZE + (v5 ? 2 : 0);
+  const size_t saved = list[0] == VERSION_3 ? 0 : static_cast<size_t>(list[law_at]);
   if (saved != law_size)
     epb_args::fail(error, this,
                    "restart record holds " + std::to_string(saved) + " value(s) of an excavation law, mode " +
@@ -462,7 +468,9 @@ void FixChamberDelete::restart(char *buf) {
   fill_ = list[10];
   chamber_area_ = list[11];
   start_travelled_ = list[12];
-  if (saved) law_->set_state(std::vector<double>(list + VERSION_3_SIZE + 1, list + VERSION_3_SIZE + 1 + saved));
+  support_sum_ = v5 ? list[VERSION_3_SIZE] : 0.0;
+  support_ = v5 ? list[VERSION_3_SIZE + 1] : NAN;
+  if (saved) law_->set_state(std::vector<double>(list + law_at + 1, list + law_at + 1 + saved));
 }
 
 const char *FixChamberDelete::mode_name() const {

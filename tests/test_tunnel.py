@@ -255,6 +255,8 @@ def compare(a, b, what, tol):
           first)
     first = next((x["face_proto"] for x, y in zip(ra, rb) if x["chamber_area"] != y["chamber_area"]), None)
     check(first is None, f"first face position [m] whose chamber area differs ({what})", "none", first)
+    first = next((x["face_proto"] for x, y in zip(ra, rb) if x["face_support"] != y["face_support"]), None)
+    check(first is None, f"first face position [m] whose face support differs ({what})", "none", first)
     worst = max(abs(x[k] - y[k]) for x, y in zip(ra, rb) for k in ("ax", "az", "bx", "bz", "cx", "cz"))
     check(worst <= tol, f"largest difference of the A/B/C displacement histories [m] ({what})", f"<= {tol:g}",
           f"{worst:.3g}")
@@ -538,8 +540,8 @@ def old_restart_refused():
     data = bytearray((first / "tunnel_end.restart").read_bytes())
     at = data.find(b"chamber_delete\0") + len(b"chamber_delete\0") + 4
     version = np.frombuffer(bytes(data[at:at + 8]), dtype=np.float64)[0]
-    # version 4: the default excavation, epb, keeps its servo's state
-    check(version == -4.0, "chamber_delete's restart record version in the file", -4.0, version)
+    # version 5: the face support's sum and mean, the law's state (epb's servo)
+    check(version == -5.0, "chamber_delete's restart record version in the file", -5.0, version)
     data[at:at + 8] = np.float64(0.001).tobytes()  # what a version-1 record starts with: the target area
     (first / "old.restart").write_bytes(bytes(data))
     out = workdir("tunnel_old_restart")
