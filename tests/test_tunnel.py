@@ -481,6 +481,20 @@ def refusals():
     for extra, want, before in cases:
         out = workdir("tunnel_refused")
         refused(out, extra, want, before)
+    # an interpreter without numpy (a bare venv, as a pyenv or conda python
+    # first on PATH may be): the VTK writer fails, and the run stops on it
+    # instead of ending rc 0 with an empty vtk/
+    bare = workdir("python_without_numpy")
+    subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(bare / "venv")], check=True)
+    out = workdir("tunnel_refused")
+    rc, text = run(DECKS / "tunnel/in.tunnel", dict(CASE, out=out, python=bare / "venv/bin/python", milestones=[0.45]),
+                   np=NP, cwd=out, timeout=120, expect_ok=False)
+    errors = [l for l in text.splitlines() if l.startswith("ERROR")]
+    want = "ERROR: deck tunnel: shell step 'post/write_pvd.py (needs numpy and VTK in -var python)' failed"
+    check(rc != 0 and errors and errors[0].startswith(want), "the tunnel deck with a python without numpy",
+          f"'{want}...'", errors[0] if errors else f"rc {rc}, no ERROR line")
+    check("numpy" in text, "the VTK writer's own refusal in the output", "a line naming numpy",
+          "there" if "numpy" in text else "none")
     ground_of_another_scene()
     old_restart_refused()
 
