@@ -41,6 +41,9 @@ SCENES = sorted(f.stem.removeprefix("scene_") for f in (ROOT / "decks/common").g
 TICK_S = 30
 
 
+GROUND_WIDTH = 4.0  # [m, prototype] the paper's ground, every scene's (decks/common/scene.in)
+
+
 def study_name(scene, seed):
     """The study folder of one realization: seed 1 keeps the plain scene name."""
     return scene if seed == 1 else f"{scene}_seed{seed}"
@@ -233,6 +236,12 @@ def main(argv=None):
     a.milestones, cases = numbers(ap, "--milestones", a.milestones), numbers(ap, "--cases", a.cases)
     if any(b <= m for m, b in zip(a.milestones, a.milestones[1:])):
         ap.error(f"--milestones {','.join(f'{m:g}' for m in a.milestones)}: give them in increasing order")
+    # refused here, before the ground (hours at the paper's scale) or a case folder is made
+    if any(mu < 0 for mu in cases):
+        ap.error(f"--cases {','.join(f'{mu:g}' for mu in cases)}: a friction must be >= 0")
+    if any(m > GROUND_WIDTH for m in a.milestones):
+        ap.error(f"--milestones {','.join(f'{m:g}' for m in a.milestones)}: a face beyond the ground's "
+                 f"{GROUND_WIDTH:g} m (prototype) is outside it")
     if len({f"{mu:g}" for mu in cases}) < len(cases):
         ap.error(f"--cases {','.join(f'{mu:g}' for mu in cases)}: a case given twice (both would run in one folder)")
     run_dir = (a.runs / study_name(a.scene, a.seed)).resolve()

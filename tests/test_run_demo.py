@@ -318,9 +318,10 @@ def refusals_before_running():
     (a mistyped case must not cost a ground's run first)."""
     fresh = workdir("run_demo_refused")
     for option, value, named in (("--cases", "0.5,O", "'0.5,O'"), ("--milestones", "0.9,1.4x", "'0.9,1.4x'"),
-                                 ("--milestones", "1.4,0.9", "increasing"), ("--cases", "0.5,0.50", "twice")):
+                                 ("--milestones", "1.4,0.9", "increasing"), ("--cases", "0.5,0.50", "twice"),
+                                 ("--cases", "0.5,-0.1", ">= 0"), ("--milestones", "0.9,5.0", "outside it")):
         p = subprocess.run([sys.executable, str(POST / "run_demo.py"), "--exe", EXE, "--scene", "tiny",
-                            "--runs", str(fresh / "runs"), option, value], capture_output=True, text=True)
+                            "--runs", str(fresh / "runs"), f"{option}={value}"], capture_output=True, text=True)
         # argparse's refusal: its usage, then one error line
         last = p.stderr.strip().splitlines()[-1:] or [""]
         check(p.returncode != 0 and last[0].startswith("run_demo.py: error: ") and option in last[0]
