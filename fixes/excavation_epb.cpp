@@ -38,7 +38,8 @@ class EpbLaw : public ExcavationLaw {
     integral_ += e * c.advance / s_.diameter;
     if (s_.integral_gain > 0.0)
       integral_ = std::min(std::max(integral_, -1.0 / s_.integral_gain), MAX_RATE_FACTOR / s_.integral_gain);
-    const double factor = std::min(std::max(1.0 + s_.gain * e + s_.integral_gain * integral_, 0.0), MAX_RATE_FACTOR);
+    const double factor =
+        std::min(std::max(1.0 + s_.gain * e + s_.integral_gain * integral_, 0.0), MAX_RATE_FACTOR);
     const double target = c.target_area + factor * solid_per_metre_ * c.advance;
     return std::min(target, c.removed_area + c.held_area);
   }

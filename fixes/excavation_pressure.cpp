@@ -18,7 +18,8 @@ class PressureLaw : public ExcavationLaw {
   double target_area(const ChamberReading &c) override {
     double factor = 1.0;
     if (std::isfinite(c.pressure))
-      factor = std::min(std::max(1.0 + s_.gain * (c.pressure - s_.p_target) / s_.p_target, 0.0), MAX_RATE_FACTOR);
+      factor =
+          std::min(std::max(1.0 + s_.gain * (c.pressure - s_.p_target) / s_.p_target, 0.0), MAX_RATE_FACTOR);
     return c.target_area + factor * s_.area_per_metre * c.advance;
   }
   double nominal_area_per_metre() const override { return s_.area_per_metre; }

@@ -117,11 +117,14 @@ FixChamberDelete::FixChamberDelete(LAMMPS *lmp, int narg, char **arg)
   tunnel_ =
       static_cast<FixTunnelAdvance *>(other_fix(error, modify, this, "tunnel", tunnel_id_, "tunnel_advance"));
   const bool servo = mode_ == PRESSURE || mode_ == EPB;
-  if (servo && p_target < 0.0) fail(error, this, std::string("mode ") + mode_name() + " needs keyword 'pressure'");
-  if (servo && !pressure_id_) fail(error, this, std::string("mode ") + mode_name() + " needs keyword 'bulkhead'");
+  if (servo && p_target < 0.0)
+    fail(error, this, std::string("mode ") + mode_name() + " needs keyword 'pressure'");
+  if (servo && !pressure_id_)
+    fail(error, this, std::string("mode ") + mode_name() + " needs keyword 'bulkhead'");
   if ((mode_ == SOLID || mode_ == EPB) && porosity_ < 0.0)
     fail(error, this,
-         std::string("mode ") + mode_name() + " needs keyword 'porosity' (the ground's planar porosity at the tunnel)");
+         std::string("mode ") + mode_name() +
+             " needs keyword 'porosity' (the ground's planar porosity at the tunnel)");
   if (pressure_id_) find_bulkhead();
   epb_excavation::LawSettings settings{};
   // rate [m2/s] at the machine's speed is area_per_metre * speed
@@ -138,11 +141,21 @@ FixChamberDelete::FixChamberDelete(LAMMPS *lmp, int narg, char **arg)
   settings.gain = gain;
   settings.integral_gain = integral_gain;
   switch (mode_) {
-    case RATE: law_ = epb_excavation::make_rate_law(settings); break;
-    case SOLID: law_ = epb_excavation::make_solid_law(settings); break;
-    case PRESSURE: law_ = epb_excavation::make_pressure_law(settings); break;
-    case BALANCE: law_ = epb_excavation::make_balance_law(settings); break;
-    case EPB: law_ = epb_excavation::make_epb_law(settings); break;
+    case RATE:
+      law_ = epb_excavation::make_rate_law(settings);
+      break;
+    case SOLID:
+      law_ = epb_excavation::make_solid_law(settings);
+      break;
+    case PRESSURE:
+      law_ = epb_excavation::make_pressure_law(settings);
+      break;
+    case BALANCE:
+      law_ = epb_excavation::make_balance_law(settings);
+      break;
+    case EPB:
+      law_ = epb_excavation::make_epb_law(settings);
+      break;
   }
 
   restart_global = 1;
