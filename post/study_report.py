@@ -525,6 +525,29 @@ def fmt(v, digits=3):
     return "n/a" if v is None or (isinstance(v, float) and not np.isfinite(v)) else f"{v:.{digits}g}"
 
 
+def approach_to_c(at, fr, key, change):
+    """Point C over the last D before the face reaches it (Figs. 6b, 8b):
+    per friction, change(value at the face 1 D before C, the history from
+    there to where the cutterhead reaches C's discs) [mm], and the largest
+    |value| before; with that span's faces (lo, hi) and the frictions whose
+    drive ends short of hi.  The cutterhead touches C's discs once it is
+    within a disc radius of the circle: C measures soil the machine has not
+    touched up to hi."""
+    c0 = at[0.0]
+    D, xo = c0.d_proto(), c0.obs_x()
+    hi = xo - (c0.sc["obs_r"] + c0.p["radius"].max()) / c0.lam
+    short = [f for f in fr if not at[f].reaches(hi)]
+    values, before = {}, {}
+    if not short:
+        for f in fr:
+            start = at[f].point(key, xo - D)
+            last = at[f].history_of(key, xo - D, hi, "c_count")
+            earlier = at[f].history_of(key, 0.0, xo - D)
+            values[f] = float(change(start, last)) if last.size else float("nan")
+            before[f] = float(np.abs(earlier).max()) if earlier.size else 0.0
+    return values, before, xo - D, hi, short
+
+
 def need_cases(at, fs, not_measured):
     """Whether the cases of the frictions fs reached the report's milestone;
     if not, not_measured(why) is called and False returned."""
@@ -669,26 +692,14 @@ def conclusions(at, by_ms, advances=(0.9, 1.4, 1.9), converged=3.4, noise_mm=0.0
     t, q = "Point C (axis) subsides rapidly over the last D before the face, in all cases", \
         "C's fall over the last D before the face reaches it [mm] (the largest |C| before in the note)"
     if need(FRICTIONS, "V3", t, q):
-        c0 = at[0.0]
-        D, xo = c0.d_proto(), c0.obs_x()
-        # the cutterhead touches C's discs once it is within a disc radius of
-        # the circle: C measures soil the machine has not touched
-        hi = xo - (c0.sc["obs_r"] + c0.p["radius"].max()) / c0.lam
-        short = [f for f in fr if not at[f].reaches(hi)]
+        fall, before, lo, hi, short = approach_to_c(at, fr, "cz", lambda start, last: start - last.min())
         if short:
             row("V3", t, q, {}, "not measured",
                 f"the drive ends before the face reaches {hi:.3g} m for friction {', '.join(f'{f:g}' for f in short)}")
         else:
-            fall, before = {}, {}
-            for f in fr:
-                start = at[f].point("cz", xo - D)
-                last = at[f].history_of("cz", xo - D, hi, "c_count")
-                earlier = at[f].history_of("cz", 0.0, xo - D)
-                fall[f] = float(start - last.min()) if last.size else float("nan")
-                before[f] = float(np.abs(earlier).max()) if earlier.size else 0.0
             ok = all(np.isfinite(fall[f]) and fall[f] > before[f] for f in fr)
             row("V3", t, q, fall, "holds" if ok else "does not hold",
-                f"face {xo - D:.3g}-{hi:.3g} m (to where the cutterhead reaches C's discs, C whole); the fall larger "
+                f"face {lo:.3g}-{hi:.3g} m (to where the cutterhead reaches C's discs, C whole); the fall larger "
                 "than the largest |C| before, in every case: " + ", ".join(f"{f:g}: {before[f]:.3g} mm" for f in fr))
     converged_sign("H1", "Horizontal displacement at B is positive for 0.5 and negative for 0, and becomes stable",
                    "horizontal displacement of B once converged [mm]", "bx")
@@ -794,24 +805,14 @@ def new_readings(at, fr, floor):
     t, q = "Point C (axis) moves rapidly along x over the last D before the face, in all cases", \
         "|change of C's u_x| over the last D before the face reaches it [mm] (the largest |C_x| before in the note)"
     if need(FRICTIONS, "H5", t, q):
-        c0 = at[0.0]
-        D, xo = c0.d_proto(), c0.obs_x()
-        hi = xo - (c0.sc["obs_r"] + c0.p["radius"].max()) / c0.lam
-        short = [f for f in fr if not at[f].reaches(hi)]
+        jump, before, lo, hi, short = approach_to_c(at, fr, "cx", lambda start, last: np.abs(last - start).max())
         if short:
             row("H5", t, q, {}, "not measured",
                 f"the drive ends before the face reaches {hi:.3g} m for friction {', '.join(f'{f:g}' for f in short)}")
         else:
-            jump, before = {}, {}
-            for f in fr:
-                start = at[f].point("cx", xo - D)
-                last = at[f].history_of("cx", xo - D, hi, "c_count")
-                earlier = at[f].history_of("cx", 0.0, xo - D)
-                jump[f] = float(np.abs(last - start).max()) if last.size else float("nan")
-                before[f] = float(np.abs(earlier).max()) if earlier.size else 0.0
             ok = all(np.isfinite(jump[f]) and jump[f] > before[f] for f in fr)
             row("H5", t, q, jump, "holds" if ok else "does not hold",
-                f"face {xo - D:.3g}-{hi:.3g} m (C whole); the change larger than the largest |C_x| before, in every "
+                f"face {lo:.3g}-{hi:.3g} m (C whole); the change larger than the largest |C_x| before, in every "
                 "case: " + ", ".join(f"{f:g}: {before[f]:.3g} mm" for f in fr))
     return rows
 
