@@ -137,7 +137,9 @@ def kill_and_resume():
     # last but three (the run must not finish before the kill)
     first_rs = next(ln for ln in (straight / "log.tunnel").read_text().splitlines() if ln.startswith("tunnel: restart"))
     step_rs = int(first_rs.split(" at step ")[1].split(",")[0])
-    steps = [int(float(ln.rsplit(",", 1)[1])) for ln in (straight / "history.csv").read_text().splitlines()[1:]]
+    lines = (straight / "history.csv").read_text().splitlines()
+    at_step = lines[0].split(",").index("step")
+    steps = [int(float(ln.split(",")[at_step])) for ln in lines[1:]]
     lo = next(i for i, s_ in enumerate(steps) if s_ > step_rs) + 1
     at = rng.randint(lo, rows - 3)
     print(f"seed {seed}: the kill comes when the history holds {at} of {rows} rows (first restart at step {step_rs})",

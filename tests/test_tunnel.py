@@ -403,9 +403,25 @@ def extend():
     the ground at face 0.6 m and the soil ran into the open tunnel."""
     short, _ = drive(milestones=[0.45], last_milestone=0.45)
     shutil.copy(short / "tunnel_end.restart", short / "end.restart")
+    # its history as a deck before the columns after the step wrote it: the
+    # resumed run goes on under the deck's header, the older rows given -1
+    # in the new columns (decks/tunnel/history_resume.py)
+    lines = (short / "history.csv").read_text().splitlines()
+    new = lines[0].split(",")
+    cut_at = new.index("step") + 1
+    (short / "history.csv").write_text("\n".join(",".join(l.split(",")[:cut_at]) for l in lines) + "\n")
     _, text = run(DECKS / "tunnel/in.tunnel",
                   dict(CASE, out=short, resume=1, restart_file=short / "end.restart", milestones="0.6"),
                   np=NP, cwd=short, timeout=900)
+    rows = history(short)
+    head = (short / "history.csv").read_text().splitlines()[0].split(",")
+    check(head == new, "history.csv's header after resuming an older deck's history", "the deck's", head[-4:])
+    old = [r for r in rows if r["face_proto"] <= 0.45 + 1e-9]
+    check(old and all(r["target_pressure"] == -1 and r["chamber_solid"] == -1 for r in old),
+          "the older rows' new columns after the resume", f"-1 in all {len(old)}", "-1" if old else "no rows")
+    steps = [r["step"] for r in rows]
+    ok = steps == sorted(set(steps))
+    check(ok, "history steps after the resume", "increasing, none twice", "so" if ok else "not")
     s = epb_post.read_scene(short)
     face = thermo_blocks(text)[-1]["tbm"][-1]
     check(abs(face - 0.6 * s["lambda"]) <= 1e-12, "face after the extension [m]", f"{0.6 * s['lambda']:.9g}",

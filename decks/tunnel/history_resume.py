@@ -8,7 +8,11 @@ run, so they are dropped here, as are a repeated header (a history resumed
 by an older deck) and a last line cut short by the stop.  Written as a
 LIGGGHTS include (a comment), which the deck checks for: a history whose
 header is not the deck's (an older deck's, without the step column) is
-refused in one line and the include not written.
+refused in one line and the include not written.  A history whose header
+is the start of the deck's (a deck before the columns after the step were
+added: target pressure, face support, chamber solid fraction) goes on under
+the deck's header, its rows given -1 there (not recorded), as the laws
+that hold no pressure write.  The step is read from its named column.
 
   history_resume.py HISTORY STEP HEADER OUT.in
 """
@@ -25,22 +29,27 @@ def cut(history, step, header):
     text = history.read_text()
     lines = text.split("\n")
     tail = lines.pop()  # "" when the file ends with a newline; else a line cut short
-    if not lines or lines[0] != header:
+    older = bool(lines) and lines[0] != header and header.startswith(lines[0] + ",") and \
+        "step" in lines[0].split(",")
+    if not lines or (lines[0] != header and not older):
         got = lines[0] if lines else tail
         sys.exit(f"history_resume.py: {history}: its header is not the deck's (a history of an older deck, "
                  f"without the step column?): '{got[:80]}'; start the case again in a new out folder")
-    ncol = header.count(",") + 1
+    own = lines[0]
+    pad = ",-1" * (header.count(",") - own.count(","))
+    ncol = own.count(",") + 1
+    at = own.split(",").index("step")
     kept, dropped = [], int(bool(tail))
     for line in lines[1:]:
-        if line == header:
+        if line in (header, own):
             continue
         cells = line.split(",")
         try:
-            ok = len(cells) == ncol and float(cells[-1]) <= step
+            ok = len(cells) == ncol and float(cells[at]) <= step
         except ValueError:
             ok = False
         if ok:
-            kept.append(line)
+            kept.append(line + pad)
         else:
             dropped += 1
     part = history.with_name(history.name + ".part")
