@@ -52,7 +52,8 @@ def windows(case, width, from_d):
                                 f"past --from-d {from_d:g} D ({start:.4g} m)")
     solid_per_m = (1 - n) * D * lam  # model m2 per prototype metre
     out, lo = [], start
-    while lo + width <= face.max() + 1e-9:
+    # (the last history row may lie up to one history_dx short of a milestone)
+    while lo + width <= face.max() + 0.06 * width:
         hi = lo + width
         sel = (face >= lo) & (face <= hi)
         removed = np.interp(hi, face, h["removed_area"]) - np.interp(lo, face, h["removed_area"])

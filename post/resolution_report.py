@@ -256,12 +256,15 @@ def main(argv=None):
     # the scenes whose slots jam (narrower than 6 d50) are listed apart: their
     # verdicts are the jammed face's, not counted across the paper's scenes
     passing = [n for n, s in scenes.items() if s["slot_passes"] != "no"]
+    narrow = [n for n in scenes if n not in passing]
     for cid in texts:
         cl = [verdict_class(s["verdicts"].get(cid, [])) for s in scenes.values()]
         kept = [c for n, c in zip(scenes, cl) if n in passing]
+        apart = [c for n, c in zip(scenes, cl) if n in narrow]
         verdict_rows.append((cid, texts[cid]["conclusion"], *map(class_label, cl),
-                             across_scenes(kept, passing), trend(kept)))
-    epb_post.write_csv(a.out / "verdicts.csv", ["id", "conclusion"] + list(scenes) + ["across", "trend"], verdict_rows)
+                             across_scenes(kept, passing), trend(kept), across_scenes(apart, narrow)))
+    epb_post.write_csv(a.out / "verdicts.csv",
+                       ["id", "conclusion"] + list(scenes) + ["across", "trend", "across_narrow_slots"], verdict_rows)
     figures = plot_groups(scenes, texts, a.out)
     md = ["# The study across realizations and resolution", "",
           f"Milestone {reports[0]['milestone']} m; excavation {reports[0]['excavation']}; readings: "
@@ -284,8 +287,9 @@ def main(argv=None):
            "from one scene to another, or is decided by the realization where a scene says 'some'.  The across and "
            "finest-scene columns count only the scenes whose slots pass (at least 6 d50): "
            + (", ".join(passing) or "none") + "; a scene with narrower slots is listed apart (its face jams).", "",
-           "| id | conclusion | " + " | ".join(scenes) + " | across the scenes | at the finest scenes |",
-           "|---|---|" + "---|" * len(scenes) + "---|---|"]
+           "| id | conclusion | " + " | ".join(scenes) + " | across the scenes | at the finest scenes | "
+           "across the scenes of narrower slots (" + (", ".join(narrow) or "none") + ") |",
+           "|---|---|" + "---|" * len(scenes) + "---|---|---|"]
     md += ["| " + " | ".join(row) + " |" for row in verdict_rows]
     md += ["", "Quantities: mean +/- standard deviation over realizations (one realization: no spread).", "",
            "| id | key | " + " | ".join(scenes) + " |", "|---|---|" + "---|" * len(scenes)]

@@ -235,16 +235,21 @@ def realizations():
 
 
 def across_scenes(verdicts):
-    """The across-the-scenes column of two scenes (tiny, tiny_dt): what each
-    pair of verdict classes must give."""
+    """The across-the-scenes columns of two scenes (tiny, tiny_dt): what each
+    pair of verdict classes must give.  The tiny scene's slot (2.5 d50) is
+    narrower than 6 d50: its verdicts are the jammed face's, so they go to
+    the narrow slots' column, and the across column of the scenes whose
+    slots pass has none to count."""
     wrong = []
     for r in epb_post.read_rows(verdicts):
         words = [r[s].split(" (")[0] for s in ("tiny", "tiny_dt") if r[s] != "not measured"]
         want = ("not measured" if not words else "holds on every ground" if set(words) == {"every"} else
                 "fails on every ground" if set(words) == {"none"} else
                 "decided by the realization" if "some" in words else "flips")
-        if not r["across"].startswith(want):
-            wrong.append(f"{r['id']}: {r['across']!r} (want {want!r})")
+        if not r["across_narrow_slots"].startswith(want):
+            wrong.append(f"{r['id']}: {r['across_narrow_slots']!r} (want {want!r})")
+        if r["across"] != "not measured":
+            wrong.append(f"{r['id']}: across the passing scenes {r['across']!r} (want 'not measured': none passes)")
     check(not wrong, "across-the-scenes verdicts from the two scenes' classes", "all consistent",
           "; ".join(wrong) or "all")
 
