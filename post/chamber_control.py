@@ -57,13 +57,13 @@ def windows(case, width, from_d):
         hi = lo + width
         sel = (face >= lo) & (face <= hi)
         removed = np.interp(hi, face, h["removed_area"]) - np.interp(lo, face, h["removed_area"])
-        out.append((case.name, f"{lo:.4g}", f"{hi:.4g}", float(np.mean(h["chamber_pressure"][sel] / target[sel])),
+        out.append((str(case), f"{lo:.4g}", f"{hi:.4g}", float(np.mean(h["chamber_pressure"][sel] / target[sel])),
                     float(np.mean(h["face_support"][sel] / target[sel])), float(removed / (solid_per_m * width)),
                     float(np.mean(h["chamber_solid"][sel]))))
         lo = hi
     span = (np.interp(lo, face, h["removed_area"]) - np.interp(start, face, h["removed_area"])) / (
         solid_per_m * (lo - start))
-    summary = (case.name, f"{sc['mu_cond']:g}" if "mu_cond" in sc else epb_post.friction_of(case),
+    summary = (str(case), f"{sc['mu_cond']:g}" if "mu_cond" in sc else epb_post.friction_of(case),
                f"{target[-1] / 1e3:.4g}", len(out), None, min(r[3] for r in out), max(r[3] for r in out),
                float(span), float(h["excavation_ratio"][-1]), f"{face.max():.4g}")
     return out, summary
