@@ -4,7 +4,7 @@ gave before: the tiny tunnel drive under balance, rate, solid and pressure,
 run by a baseline checkout (its decks and its build) and by this one, and
 every history.csv column the two share compared cell by cell.
 
-  excavation_laws_equal.py --base-root /tmp/base --base-exe /tmp/base/build/liggghts-epb \\
+  excavation_laws_equal.py --base-root BASE --base-exe BASE/build/liggghts-epb \\
       --exe build/liggghts-epb --ground build/test_ground [--out DIR]
 
 Prints per law the rows, the shared columns and the cells that differ (0
