@@ -47,13 +47,14 @@ def windows(case, width, from_d):
     lam, D, n = sc["lambda"], sc["diameter"], sc["porosity"]
     start = (sc["embed"] + from_d * D) / lam
     face = h["face_proto"]
-    if face.max() < start + width:
+    # (the last history row may lie up to one history_dx short of a milestone)
+    slack = 0.06 * width
+    if face.max() + slack < start + width:
         raise epb_post.BadInput(f"{case}: the drive ends at {face.max():.4g} m, short of one --window {width:g} m "
                                 f"past --from-d {from_d:g} D ({start:.4g} m)")
     solid_per_m = (1 - n) * D * lam  # model m2 per prototype metre
     out, lo = [], start
-    # (the last history row may lie up to one history_dx short of a milestone)
-    while lo + width <= face.max() + 0.06 * width:
+    while lo + width <= face.max() + slack:
         hi = lo + width
         sel = (face >= lo) & (face <= hi)
         removed = np.interp(hi, face, h["removed_area"]) - np.interp(lo, face, h["removed_area"])
