@@ -54,6 +54,8 @@ struct FixChamberDelete::Candidate {
 using epb_excavation::ChamberReading;
 
 namespace {
+// the modes' keywords, in the order of FixChamberDelete::Mode
+const char *const MODE_NAMES[] = {"rate", "pressure", "balance", "solid", "epb", nullptr};
 // Summed in removal order, the same on any rank count.
 template <class C>
 double area_of(const std::vector<C> &chamber) {
@@ -90,8 +92,7 @@ FixChamberDelete::FixChamberDelete(LAMMPS *lmp, int narg, char **arg)
     if (strcmp(key, "tunnel") == 0) {
       tunnel_id_ = strdup(val);
     } else if (strcmp(key, "mode") == 0) {
-      static const char *const modes[] = {"rate", "pressure", "balance", "solid", "epb", nullptr};  // as Mode
-      mode_ = static_cast<Mode>(choice(error, this, key, val, modes));
+      mode_ = static_cast<Mode>(choice(error, this, key, val, MODE_NAMES));
     } else if (strcmp(key, "porosity") == 0) {
       porosity_ = number(error, this, key, val, NONNEGATIVE);
       if (porosity_ >= 1.0) fail(error, this, std::string("porosity ") + val + " must be below 1");
@@ -140,23 +141,12 @@ FixChamberDelete::FixChamberDelete(LAMMPS *lmp, int narg, char **arg)
   settings.p_target = p_target;
   settings.gain = gain;
   settings.integral_gain = integral_gain;
-  switch (mode_) {
-    case RATE:
-      law_ = epb_excavation::make_rate_law(settings);
-      break;
-    case SOLID:
-      law_ = epb_excavation::make_solid_law(settings);
-      break;
-    case PRESSURE:
-      law_ = epb_excavation::make_pressure_law(settings);
-      break;
-    case BALANCE:
-      law_ = epb_excavation::make_balance_law(settings);
-      break;
-    case EPB:
-      law_ = epb_excavation::make_epb_law(settings);
-      break;
-  }
+  // the makers in the order of Mode (and of MODE_NAMES)
+  using Maker = std::unique_ptr<epb_excavation::ExcavationLaw> (*)(const epb_excavation::LawSettings &);
+  static const Maker makers[] = {epb_excavation::make_rate_law, epb_excavation::make_pressure_law,
+                                 epb_excavation::make_balance_law, epb_excavation::make_solid_law,
+                                 epb_excavation::make_epb_law};
+  law_ = makers[mode_](settings);
 
   restart_global = 1;
   force_reneighbor = 1;
@@ -486,10 +476,7 @@ void FixChamberDelete::restart(char *buf) {
   if (saved) law_->set_state(std::vector<double>(list + law_at + 1, list + law_at + 1 + saved));
 }
 
-const char *FixChamberDelete::mode_name() const {
-  static const char *const names[] = {"rate", "pressure", "balance", "solid", "epb"};
-  return names[mode_];
-}
+const char *FixChamberDelete::mode_name() const { return MODE_NAMES[mode_]; }
 
 double FixChamberDelete::compute_scalar() { return static_cast<double>(removed_); }
 
